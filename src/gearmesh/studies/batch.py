@@ -138,6 +138,16 @@ def check_designs(pair: GearPair, arrays: dict[str, np.ndarray]) -> None:
             )
 
 
+def check_curves(n_designs: int, n_positions: int) -> None:
+    """Refuse per-position curves (LSTE and mesh stiffness) of more than :data:`CURVE_LIMIT` bytes."""
+    if n_designs * n_positions * 8 * 2 > CURVE_LIMIT:
+        raise InputError(
+            f"per-position curves for {n_designs} designs x {n_positions} positions need about "
+            f"{n_designs * n_positions * 16 / 2**30:.3g} GiB; the limit is {CURVE_LIMIT / 2**30:.0f} GiB "
+            "(ask for summaries only, or fewer designs or positions)"
+        )
+
+
 @dataclass(frozen=True, slots=True)
 class _Designs:
     """The per-design inputs of a batch (one value per design each)."""
@@ -265,12 +275,8 @@ class ReliefEvaluator:
         index = model.pair_index[..., None]
         force = torque / self.pair.pinion.base_radius
         chunk = max(1, int(MEMORY_BUDGET // (p * n * nf * 8 * 10)))
-        if curves and d * p * 8 * 2 > CURVE_LIMIT:
-            raise InputError(
-                f"per-position curves for {d} designs x {p} positions need about "
-                f"{d * p * 16 / 2**30:.3g} GiB; the limit is {CURVE_LIMIT / 2**30:.0f} GiB "
-                "(ask for summaries only, or fewer designs or positions)"
-            )
+        if curves:
+            check_curves(d, p)
         cols: dict[str, np.ndarray] = {
             name: np.empty(d) for name in OUTPUT_COLUMNS if name not in ("rp", "face_load_factor")
         }
