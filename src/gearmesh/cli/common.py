@@ -10,8 +10,8 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Sequence
-from typing import TYPE_CHECKING, Any
+from collections.abc import Callable, Sequence
+from typing import IO, TYPE_CHECKING, Any
 
 from .. import schema
 from ..errors import InputError, warn
@@ -219,11 +219,13 @@ class Outputs:
     Text without a path goes to standard output at once. Files (text and figures) are first
     written to temporary names beside their targets; only when all are complete are they renamed
     into place, and the command says what it wrote. Paths are checked when they are added,
-    before any work (:meth:`check`).
+    before any work (:meth:`check`). A stream (:meth:`stream`) and a figure made later
+    (:meth:`figure_later`) do their work when the outputs are committed, in the order added, so
+    that a large output is written a piece at a time straight into its temporary file.
     """
 
     def __init__(self) -> None:
-        self.items: list[tuple[str, Any]] = []
+        self.items: list[tuple[str | None, Any]] = []
 
     @staticmethod
     def check(*paths: str | None, figures: Sequence[str | None] = ()) -> None:
@@ -253,6 +255,12 @@ class Outputs:
         else:
             sys.stdout.write(text)
 
+    def stream(self, path: str | None, writer: Callable[[IO[str]], object]) -> None:
+        """Text that ``writer(file)`` writes a piece at a time when the outputs are committed: into
+        the temporary file of ``path`` (renamed into place with the others, removed if anything
+        fails or is interrupted), or to standard output without a path."""
+        self.items.append((path or None, _Stream(writer)))
+
     def figure(self, path: str | None, fig: Any) -> None:
         fig = getattr(fig, "figure", fig)  # a gearmesh.plot.Plot or a matplotlib figure
         if path:
@@ -260,28 +268,62 @@ class Outputs:
         else:
             _close(fig)
 
+    def figure_later(self, path: str | None, make: Callable[[], Any]) -> None:
+        """A figure that ``make()`` draws when the outputs are committed (after the streams added
+        before it have run); nothing is drawn without a path."""
+        if path:
+            self.items.append((path, _Later(make)))
+
     def commit(self) -> None:
         import contextlib
 
-        from ..io.files import atomic_path, fill_text, shown
+        from ..io.files import atomic_path, fill_stream, fill_text, shown
 
+        figures: list[Any] = []
         try:
             with contextlib.ExitStack() as stack:
                 for path, obj in self.items:
+                    if path is None:  # a stream to standard output
+                        obj.writer(sys.stdout)
+                        sys.stdout.flush()
+                        continue
                     tmp = stack.enter_context(atomic_path(path))
                     try:
                         if isinstance(obj, str):
                             fill_text(tmp, obj)
+                        elif isinstance(obj, _Stream):
+                            fill_stream(tmp, obj.writer)
                         else:
+                            if isinstance(obj, _Later):
+                                made = obj.make()
+                                obj = getattr(made, "figure", made)
+                                figures.append(obj)
                             obj.savefig(tmp, format=_figure_format(path), dpi=150, bbox_inches="tight")
                     except OSError as exc:
                         raise InputError(f"cannot write {shown(path)}: {exc.strerror or exc}") from None
         finally:
             for _, obj in self.items:
-                if not isinstance(obj, str):
-                    _close(obj)
+                if not isinstance(obj, (str, _Stream, _Later)):
+                    figures.append(obj)
+            for fig in figures:
+                _close(fig)
         for path, _ in self.items:
-            print(f"{PROG}: wrote {shown(path, quote=False)}", file=sys.stderr)
+            if path is not None:
+                print(f"{PROG}: wrote {shown(path, quote=False)}", file=sys.stderr)
+
+
+class _Stream:
+    """An output written by ``writer(file)`` at commit."""
+
+    def __init__(self, writer: Callable[[IO[str]], object]) -> None:
+        self.writer = writer
+
+
+class _Later:
+    """A figure drawn by ``make()`` at commit."""
+
+    def __init__(self, make: Callable[[], Any]) -> None:
+        self.make = make
 
 
 def _figure_format(path: str) -> str:

@@ -265,20 +265,27 @@ def _mesh_table(res: MeshResult, extra: Mapping[str, np.ndarray] | None = None) 
     return cols
 
 
-def _columns_csv(cols: Mapping[str, np.ndarray]) -> str:
-    names = list(cols)
-    arrays = [cols[n] for n in names]
-    fmt = []
-    for a in arrays:
-        if np.issubdtype(a.dtype, np.integer) or a.dtype == bool:
-            fmt.append(lambda v: str(int(v)))
-        else:
-            fmt.append(_cell)
-    buf = io.StringIO()
-    buf.write(",".join(names) + "\n")
-    for i in range(len(arrays[0]) if arrays else 0):
-        buf.write(",".join(f(a[i]) for f, a in zip(fmt, arrays, strict=True)) + "\n")
-    return buf.getvalue()
+def _column_cells(a: np.ndarray) -> list[str]:
+    """The CSV cells of one column, as :func:`_cell` writes them (whole numbers and booleans as
+    integers, floats with 10 significant digits, a non-finite float as an empty cell), made a
+    column at a time."""
+    if np.issubdtype(a.dtype, np.integer) or a.dtype == bool:
+        return list(map(str, a.astype(np.int64).tolist()))
+    if a.dtype.kind != "f":
+        return [_cell(v) for v in a]
+    cells = list(map("{:.10g}".format, a.tolist()))
+    for i in np.flatnonzero(~np.isfinite(a)).tolist():
+        cells[i] = ""
+    return cells
+
+
+def _columns_csv(cols: Mapping[str, np.ndarray], header: bool = True) -> str:
+    """CSV text of equal-length columns: the header (unless ``header`` is false) and one line per row."""
+    head = ",".join(cols) + "\n" if header else ""
+    cells = [_column_cells(np.asarray(a)) for a in cols.values()]
+    if not cells or not cells[0]:
+        return head
+    return head + "\n".join(map(",".join, zip(*cells, strict=True))) + "\n"
 
 
 def mesh_csv(res: MeshResult, extra: Mapping[str, np.ndarray] | None = None) -> str:

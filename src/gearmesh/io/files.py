@@ -18,8 +18,9 @@ import os
 import signal
 import stat
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import IO
 
 from ..errors import InputError, shown
 
@@ -28,6 +29,7 @@ __all__ = [
     "atomic_path",
     "check_output_path",
     "figure_format",
+    "fill_stream",
     "fill_text",
     "shown",
     "write_bytes",
@@ -161,6 +163,15 @@ def fill_text(path: str | os.PathLike[str], text: str) -> None:
     :func:`atomic_path`)."""
     with open(path, "w", encoding="utf-8", newline="") as fh:
         fh.write(text)
+        fh.flush()
+        _fsync(fh.fileno())
+
+
+def fill_stream(path: str | os.PathLike[str], writer: Callable[[IO[str]], object]) -> None:
+    """Let ``writer(file)`` write text (UTF-8) into ``path`` a piece at a time, then flush it to disk
+    (used on the temporary of :func:`atomic_path`; the whole text is never held)."""
+    with open(path, "w", encoding="utf-8", newline="") as fh:
+        writer(fh)
         fh.flush()
         _fsync(fh.fileno())
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -12,6 +13,7 @@ from ..studies import DesignTable, HarrisMap, OptimisationResult, RpMap
 from .export import design_columns, mesh_summary, optimisation_record
 
 __all__ = [
+    "DesignText",
     "crack_text",
     "design_text",
     "harris_text",
@@ -160,28 +162,60 @@ def harris_text(hm: HarrisMap) -> str:
     )
 
 
+class DesignText:
+    """The text summary of a sweep (:func:`design_text`) built from its chunks in order: every k-th
+    design (k chosen from ``n_designs`` so that at most ``max_rows`` are shown) and the design of
+    smallest LSTE peak-to-peak (the first of them, as ``numpy.argmin`` picks it)."""
+
+    def __init__(self, n_designs: int, inputs: Sequence[str], max_rows: int = 40) -> None:
+        self.n = n_designs
+        self.inputs = tuple(inputs)
+        self.step = max(1, math.ceil(n_designs / max_rows))
+        self.names: list[str] | None = None
+        self.rows: list[str] = []
+        self.seen = 0
+        self.best: float | None = None
+        self.best_line = ""
+
+    def add(self, table: DesignTable) -> DesignText:
+        """Take the next chunk of designs."""
+        cols = design_columns(table)
+        if self.names is None:
+            names = [
+                *self.inputs,
+                "lste_ptp_um",
+                "rp_percent",
+                "mesh_stiffness_mean_N_per_m",
+                "corner_approach",
+                "corner_recess",
+            ]
+            self.names = [c for c in names if c in cols]
+        names = self.names
+        lo, d = self.seen, table.n_designs
+        for i in range(-(-lo // self.step) * self.step - lo, d, self.step):
+            self.rows.append("  ".join(f"{float(cols[c][i]):14.6g}" for c in names))
+        j = int(np.argmin(cols["lste_ptp_um"]))
+        v = float(cols["lste_ptp_um"][j])
+        b = self.best
+        if b is None or (math.isnan(v) and not math.isnan(b)) or v < b:
+            self.best = v
+            self.best_line = ", ".join(f"{c} = {float(cols[c][j]):.6g}" for c in names)
+        self.seen += d
+        return self
+
+    def text(self) -> str:
+        """The summary of the designs taken."""
+        names = self.names or []
+        lines = [f"{self.n} designs", "  ".join(f"{c:>14s}" for c in names), *self.rows]
+        if self.step > 1:
+            lines.append(f"(every {self.step}th design shown; --format csv or json gives all)")
+        lines.append("smallest LSTE peak-to-peak: " + self.best_line)
+        return "\n".join(lines) + "\n"
+
+
 def design_text(table: DesignTable, max_rows: int = 40) -> str:
     """Every k-th design of a sweep and the one of smallest LSTE peak-to-peak."""
-    cols = design_columns(table)
-    names = [
-        *table.inputs,
-        "lste_ptp_um",
-        "rp_percent",
-        "mesh_stiffness_mean_N_per_m",
-        "corner_approach",
-        "corner_recess",
-    ]
-    names = [c for c in names if c in cols]
-    n = table.n_designs
-    lines = [f"{n} designs", "  ".join(f"{c:>14s}" for c in names)]
-    step = max(1, math.ceil(n / max_rows))
-    for i in range(0, n, step):
-        lines.append("  ".join(f"{float(cols[c][i]):14.6g}" for c in names))
-    if step > 1:
-        lines.append(f"(every {step}th design shown; --format csv or json gives all)")
-    j = int(np.argmin(cols["lste_ptp_um"]))
-    lines.append("smallest LSTE peak-to-peak: " + ", ".join(f"{c} = {float(cols[c][j]):.6g}" for c in names))
-    return "\n".join(lines) + "\n"
+    return DesignText(table.n_designs, table.inputs, max_rows).add(table).text()
 
 
 def optimisation_text(res: OptimisationResult) -> str:
