@@ -274,7 +274,11 @@ class ReliefEvaluator:
         z = model.grid.slice_z
         index = model.pair_index[..., None]
         force = torque / self.pair.pinion.base_radius
-        chunk = max(1, int(MEMORY_BUDGET // (p * n * nf * 8 * 10)))
+        events = model.events
+        # springs of one design: its positions, and the path-end events of its corner check
+        # (periods x slices events of slots x slices springs for a pair with face slices)
+        springs = p * n * nf + events.k_approach.size + events.k_recess.size
+        chunk = max(1, int(MEMORY_BUDGET // (springs * 8 * 10)))
         if curves:
             check_curves(d, p)
         cols: dict[str, np.ndarray] = {
@@ -288,7 +292,6 @@ class ReliefEvaluator:
         out_curves = {"lste": np.empty((d, p)), "mesh_stiffness": np.empty((d, p))} if curves else {}
         high = math.ceil(self.pair.contact_ratio - 1e-12)
         harm_idx = np.array([1, 2, 3]) * model.n_periods
-        events = model.events
         base_pos = self._base(s, index, z)
         event_bases = (
             self._base(events.arrive_s, events.arrive_index, events.arrive_z),
