@@ -27,10 +27,12 @@ __all__ = [
     "Outputs",
     "Progress",
     "add_field_flag",
+    "add_memory_budget",
     "add_quiet",
     "field_value",
     "floats",
     "load",
+    "memory_budget",
     "progress",
     "value_range",
     "warn_design",
@@ -206,6 +208,24 @@ class Progress:
 def progress(quiet: bool, what: str = "designs", **kw: Any) -> Progress | None:
     """A :class:`Progress` reporting to standard error, or None with ``--quiet``."""
     return None if quiet else Progress(what, **kw)
+
+
+def add_memory_budget(p: argparse.ArgumentParser) -> None:
+    """The ``--memory-budget-GiB`` flag of the commands whose memory is estimated before any work."""
+    add_field_flag(
+        p,
+        schema.limits.MEMORY_BUDGET,
+        dest="memory_budget",
+        metavar="GIB",
+        default_text="2 GiB or half the physical memory, whichever is smaller",
+    )
+
+
+def memory_budget(args: argparse.Namespace) -> int:
+    """The memory budget [bytes] of a command: ``--memory-budget-GiB`` or the default."""
+    from ..studies.memory import memory_budget as budget
+
+    return budget(field_value(schema.limits.MEMORY_BUDGET, args.memory_budget))
 
 
 def add_quiet(p: argparse.ArgumentParser) -> None:

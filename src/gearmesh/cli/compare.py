@@ -6,7 +6,16 @@ import argparse
 
 from .. import schema
 from ..errors import InputError
-from .common import Outputs, add_field_flag, add_quiet, field_value, progress, torque
+from .common import (
+    Outputs,
+    add_field_flag,
+    add_memory_budget,
+    add_quiet,
+    field_value,
+    memory_budget,
+    progress,
+    torque,
+)
 
 HELP = "several designs side by side: a table of summary figures and overlaid curves"
 EXAMPLE = (
@@ -52,6 +61,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--format", choices=("table", "csv", "json"), default="table", help="output format")
     p.add_argument("--output", help="write the output to this file instead of standard output")
     p.add_argument("--plot", help="figure of the overlaid curves (png, svg or pdf by suffix)")
+    add_memory_budget(p)
     add_quiet(p)
 
 
@@ -91,12 +101,26 @@ def designs_from(args: argparse.Namespace) -> list:  # type: ignore[type-arg]
     return out
 
 
+def memory_features(args: argparse.Namespace, designs: list) -> dict[str, float]:  # type: ignore[type-arg]
+    """The sizes the memory of this run grows with (:func:`gearmesh.studies.memory.compare_features`)."""
+    from ..studies import memory
+
+    return memory.compare_features(designs, args.format, plot=bool(args.plot))
+
+
 def run(args: argparse.Namespace) -> int:
     from ..io.compare import comparison_csv, comparison_json, comparison_text
-    from ..studies import compare
+    from ..studies import compare, memory
 
     Outputs.check(args.output, figures=[args.plot])
+    budget = memory_budget(args)
     designs = designs_from(args)
+    memory.check_budget(
+        f"the comparison of {len(designs)} designs",
+        memory.estimate(memory_features(args, designs), memory.COMPARE_COEFFICIENTS),
+        "compare fewer designs, or at fewer positions or over a shorter span",
+        budget,
+    )
     c = compare(designs, progress=progress(args.quiet))
     out = Outputs()
     text = {"csv": comparison_csv, "json": comparison_json}.get(args.format, comparison_text)(c)

@@ -178,6 +178,10 @@ def _library() -> str:
         out += [field_row(f, si=True) for f in fields]
         out.append("")
     from ..mesh.analysis import MESH_POSITIONS_LIMIT
+    from ..schema.limits import DEFAULT_MEMORY_BUDGET
+    from ..studies.batch import CURVE_LIMIT
+    from ..studies.memory import SWEEP_COEFFICIENTS as c
+    from ..studies.sweep import SWEEP_CHUNK
 
     out += [
         "## 4. Size limits",
@@ -185,8 +189,23 @@ def _library() -> str:
         f"* One mesh analysis (`gearmesh mesh`, `gearmesh.mesh.analyse`): at most {MESH_POSITIONS_LIMIT:,} positions over",
         "  its span (positions per period times periods); a result costs about 2.3 kB per position as JSON.",
         f"* A sweep: at most {s.studies.SWEEP_VALUES_LIMIT:,} values per parameter and {s.studies.SWEEP_DESIGNS_LIMIT:,}",
-        "  designs per grid; the design table at most 4 GiB and per-position curves at most 2 GiB (refused",
-        "  up front with the estimate).",
+        f"  designs per grid; per-position curves (`--curves`) at most {CURVE_LIMIT / 2**30:g} GiB over the whole sweep",
+        "  (refused up front with the estimate).",
+        f"* Memory of `gearmesh sweep`: the designs are evaluated {SWEEP_CHUNK:,} at a time and the output (CSV, JSON",
+        "  or table) is written as they come, straight into the temporary file of the output (the JSON's",
+        "  columns, listed one after another, wait in an unnamed temporary file beside the output: 8 bytes a",
+        "  number). The memory therefore does not grow with the number of designs, except for what a run",
+        f"  keeps: `--plot` (the figure holds every design, about {c['plot_designs'] + 2 * c['plot_inputs']:.0f} bytes each",
+        f"  with two parameters), a `list` sweep's values (about {c['list_values']:.0f} bytes a value) and one stiffness",
+        "  model per distinct crack. Before any work the command estimates its peak resident memory from a model",
+        "  fitted to measured runs (`gearmesh.studies.memory`; the figures in `docs/limits.md`) and refuses,",
+        "  in one line naming the designs, the estimate and the budget, a run estimated above the **memory",
+        f"  budget: {DEFAULT_MEMORY_BUDGET / 2**30:g} GiB or half the physical memory, whichever is smaller**, or",
+        "  `--memory-budget-GiB`. In Python, `gearmesh.studies.sweep` returns the whole table (8 bytes per",
+        "  column and design); `sweep_chunks` yields it a chunk at a time.",
+        "* `gearmesh map` (the Rp map, the Harris map) and `gearmesh compare` hold their whole result and",
+        "  its text: their memory grows with the designs, loads and positions. They are refused up front",
+        "  by the same budget, from models of their own fitted the same way.",
         "",
     ]
     return "\n".join(out)

@@ -3,14 +3,25 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Iterable, Iterator
+from typing import Any
 
 from .. import schema
 from ..errors import InputError
-from .common import Outputs, add_field_flag, add_quiet, load, positions, progress, value_range
+from .common import (
+    Outputs,
+    add_field_flag,
+    add_memory_budget,
+    add_quiet,
+    load,
+    memory_budget,
+    positions,
+    progress,
+    value_range,
+)
 
 HELP = "evaluate a grid or list of designs (relief, load, crack) as one batch"
 EXAMPLE = "gearmesh sweep chen-shao-2013-model-1 --set cn=0:1.8:10 --set ln=0.2,0.6,1.0 --format csv --output sweep.csv"
-TABLE_LIMIT = 4 * 2**30  # bytes of the design table
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -33,6 +44,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--format", choices=("table", "csv", "json"), default="table", help="output format")
     p.add_argument("--output", help="write the output to this file")
     p.add_argument("--plot", help="figure of LSTE peak-to-peak against the first parameter")
+    add_memory_budget(p)
     add_quiet(p)
 
 
@@ -62,40 +74,85 @@ def spec_from(case: object, sets: list[str], mode: str | None) -> object:
     return SweepSpec(values=values, mode=mode or (base.mode if base is not None else "grid"))
 
 
-def run(args: argparse.Namespace) -> int:
-    from ..io.export import design_csv, design_record, dumps
-    from ..io.text import design_text
-    from ..studies import sweep
+def plan_from(args: argparse.Namespace, case: Any) -> tuple[Any, bool]:
+    """The :class:`~gearmesh.studies.SweepPlan` of the command line (checked, nothing evaluated) and
+    whether per-position curves are computed (only the JSON holds them)."""
+    from ..studies import plan_sweep
 
-    case = load(args.config)
-    Outputs.check(args.output, figures=[args.plot])
     spec = spec_from(case, args.set, args.mode)
-    n = spec.n_designs  # type: ignore[attr-defined]
-    est = n * (len(spec.values) + 20) * 8  # type: ignore[attr-defined]
-    if est > TABLE_LIMIT:
-        raise InputError(
-            f"the sweep's table of {n:,} designs needs about {est / 2**30:.1f} GiB; the limit is 4 GiB"
-        )
-    table = sweep(
+    plan = plan_sweep(
         case.pair,
-        spec.designs(),  # type: ignore[attr-defined]
+        spec,  # type: ignore[arg-type]
         torque=case.torque,
         n_positions=positions(args.positions, case),
         options=case.analysis.stiffness,
         base=case.deviations,
         base_cracks=case.cracks,
-        curves=args.curves,
-        progress=progress(args.quiet),
         n_face_slices=case.analysis.n_face_slices,
     )
+    return plan, bool(args.curves and args.format == "json")
+
+
+def memory_features(args: argparse.Namespace, plan: Any) -> dict[str, float]:
+    """The sizes the memory of this run grows with (:func:`gearmesh.studies.memory.sweep_features`)."""
+    from ..studies.memory import sweep_features
+
+    curves = bool(args.curves and args.format == "json")
+    return sweep_features(plan, args.format, plot=bool(args.plot), curves=curves)
+
+
+def run(args: argparse.Namespace) -> int:
+    import os
+
+    from ..io.stream import write_design_csv, write_design_json
+    from ..io.text import DesignText
+    from ..studies import join_tables, sweep_chunks
+    from ..studies.memory import check_budget, estimate
+
+    case = load(args.config)
+    Outputs.check(args.output, figures=[args.plot])
+    budget = memory_budget(args)
+    plan, curves = plan_from(args, case)
+    check_budget(
+        f"the sweep of {plan.n_designs:,} designs",
+        estimate(memory_features(args, plan)),
+        "write --format csv or table without --plot, or sweep fewer designs",
+        budget,
+    )
+    chunks = sweep_chunks(plan, curves=curves, progress=progress(args.quiet))
+    kept: list[object] = []
+    if args.plot:
+        chunks = _keep(chunks, kept, ("lste_ptp", "mesh_stiffness_mean"))
     out = Outputs()
-    text = {"csv": lambda: design_csv(table), "json": lambda: dumps(design_record(table), indent=None)}.get(
-        args.format, lambda: design_text(table)
-    )()
-    out.text(args.output, text)
+    if args.format == "csv":
+        out.stream(args.output, lambda fh: write_design_csv(fh, chunks))
+    elif args.format == "json":
+        # the JSON's columns wait beside the output (where its space is), or in the temporary directory
+        regular = args.output and (os.path.isfile(args.output) or not os.path.exists(args.output))
+        spill = os.path.dirname(os.path.realpath(args.output)) if regular else None
+        out.stream(args.output, lambda fh: write_design_json(fh, chunks, spill))
+    else:
+        summary = DesignText(plan.n_designs, plan.inputs)
+        out.stream(args.output, lambda fh: fh.write(_summary(summary, chunks)))
     if args.plot:
         from ..plot import plot_sweep
 
-        out.figure(args.plot, plot_sweep(table, next(iter(spec.values))))  # type: ignore[attr-defined]
+        out.figure_later(args.plot, lambda: plot_sweep(join_tables(kept), plan.inputs[0]))  # type: ignore[arg-type]
     out.commit()
     return 0
+
+
+def _summary(summary: Any, chunks: Iterable[Any]) -> str:
+    for t in chunks:
+        summary.add(t)
+    return str(summary.text())
+
+
+def _keep(chunks: Iterable[Any], kept: list[object], outputs: tuple[str, ...]) -> Iterator[Any]:
+    """The chunks passed on, with their inputs and ``outputs`` columns copied into ``kept`` (for the figure)."""
+    import dataclasses
+
+    for t in chunks:
+        names = (*t.inputs, *outputs)
+        kept.append(dataclasses.replace(t, columns={k: t.columns[k].copy() for k in names}, curves={}))
+        yield t

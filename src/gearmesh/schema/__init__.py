@@ -5,6 +5,7 @@ flags convert with them, and ``gearmesh example-config`` and ``docs/inputs.md`` 
 from them. This package sits at the base of the flow: it imports only :mod:`gearmesh.errors`.
 """
 
+from . import limits
 from .compare import VARIANT
 from .core import REQUIRED, UNITS, Field, Table, closest, flag_name, fmt_value, iter_fields
 from .deviations import CRACK, ERRORS, LEAD, RELIEF
@@ -53,4 +54,5 @@ __all__ = [
     "flag_name",
     "fmt_value",
     "iter_fields",
+    "limits",
 ]

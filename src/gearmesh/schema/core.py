@@ -55,6 +55,7 @@ UNITS: dict[str, tuple[float, str]] = {
     "N s/m": (1.0, "N s/m"),
     "s": (1.0, "s"),
     "N/(mm um)": (1e9, "N/m^2"),
+    "GiB": (float(2**30), "B"),
 }
 
 # integers beyond this are refused before any float conversion (TOML allows 64-bit integers;

@@ -227,13 +227,6 @@ class SweepPlan:
         """Positions of one design over its span (positions per period x periods)."""
         return self.n_positions * self.n_periods
 
-    @property
-    def cells(self) -> int:
-        """Springs of one design: positions over the span x tooth-pair slots (as the contact grid
-        counts them) x face slices."""
-        slots = math.floor(self.pair.total_contact_ratio) + 1
-        return self.span_positions * slots * self.n_face_slices
-
     def __repr__(self) -> str:
         return f"SweepPlan({self.n_designs:,} designs of {list(self.inputs)}, {self.span_positions} positions each)"
 

@@ -100,6 +100,12 @@ class BenchCase:
     work : mapping or callable(params) -> mapping
         Units of work of one run, e.g. ``{"positions": 1000, "designs": 1}``; the report gives
         the median cost per unit of each.
+    max_repeats : int, optional
+        At most this many timed runs (a case of minutes).
+    warmup : bool
+        Whether one untimed run comes first (pointless for a case that starts a new process).
+    metrics : callable(result) -> mapping, optional
+        Further figures of the last run's result (peak memory...), added to the case's report.
     """
 
     name: str
@@ -109,6 +115,9 @@ class BenchCase:
     params: Mapping[str, Any] = field(default_factory=dict)
     quick_params: Mapping[str, Any] | None = None
     work: WorkUnits | Callable[[Mapping[str, Any]], WorkUnits] = field(default_factory=dict)
+    max_repeats: int | None = None
+    warmup: bool = True
+    metrics: Callable[[Any], Mapping[str, float]] | None = None
 
     def resolved_params(self, quick: bool) -> dict[str, Any]:
         """The parameters of a full or a quick run."""
@@ -585,17 +594,21 @@ def _stats(times: Sequence[float]) -> dict[str, Any]:
 def time_case(case: BenchCase, repeats: int = 7, quick: bool = False) -> dict[str, Any]:
     """Time one case: setup, one warm-up run, ``repeats`` timed runs; statistics and per-unit costs."""
     repeats = check_integer("repeats", repeats, 1, 100_000)
+    if case.max_repeats is not None:
+        repeats = min(repeats, case.max_repeats)
     params = case.resolved_params(quick)
     state = case.setup(params)
-    case.run(state)  # warm-up (imports, first-call overheads, caches of the warm cases)
+    if case.warmup:
+        case.run(state)  # warm-up (imports, first-call overheads, caches of the warm cases)
     times = []
+    result = None
     gc_was_enabled = gc.isenabled()
     try:
         for _ in range(repeats):
             gc.collect()
             gc.disable()
             t0 = time.perf_counter()
-            case.run(state)
+            result = case.run(state)
             t1 = time.perf_counter()
             if gc_was_enabled:
                 gc.enable()
@@ -608,7 +621,7 @@ def time_case(case: BenchCase, repeats: int = 7, quick: bool = False) -> dict[st
         "description": case.description,
         "params": {k: (list(v) if isinstance(v, tuple) else v) for k, v in params.items()},
         "repeats": repeats,
-        "warmup_runs": 1,
+        "warmup_runs": int(case.warmup),
     }
     out.update(_stats(times))
     work = case.work_units(params)
@@ -618,6 +631,8 @@ def time_case(case: BenchCase, repeats: int = 7, quick: bool = False) -> dict[st
             single = unit[:-1] if unit.endswith("s") else unit
             out[f"per_{single}_s"] = out["median_s"] / n
             out[f"per_{single}_min_s"] = out["min_s"] / n
+    if case.metrics is not None:
+        out.update(case.metrics(result))
     return out
 
 
@@ -762,6 +777,16 @@ def format_report(result: Mapping[str, Any]) -> str:
         lines.append("  ".join(cells))
         if k == 0:
             lines.append("  ".join("-" * w for w in widths))
+    memory = [(name, r) for name, r in result.get("cases", {}).items() if "peak_rss_bytes" in r]
+    if memory:
+        lines.append("")
+        for name, r in memory:
+            lines.append(
+                f"{name}: peak resident memory {r['peak_rss_bytes'] / 2**20:.0f} MiB for "
+                f"{r.get('work', {}).get('designs', 0):,} designs (estimated {r.get('estimate_bytes', 0) / 2**20:.0f} MiB"
+                f"), {r.get('designs_per_s', 0):,.0f} designs/s"
+                + (f"; REFUSED: {r['refused']}" if r.get("refused") else "")
+            )
     derived = result.get("derived", {})
     if derived:
         lines.append("")
@@ -782,7 +807,9 @@ def format_report(result: Mapping[str, Any]) -> str:
                 shown, verdict = "not run", "-"
             else:
                 shown = (
-                    f"{val:.0f}x"
+                    f"{val / 2**20:.0f} MiB"
+                    if t["metric"].endswith("_bytes")
+                    else f"{val:.0f}x"
                     if "speedup" in t["metric"]
                     else f"{val:.2f}x"
                     if "vs" in t["metric"]
@@ -1093,6 +1120,68 @@ if _fe_available():
             label="FE mesh cycle (warm) < 5 ms",
         )
     )
+
+
+# --- memory (issue 16) ---------------------------------------------------------------------------------
+# ``sweep_memory``: `gearmesh sweep chen-shao-2013-model-1 --set cn=0:1.8:3163 --set ln=0:1.4:3163
+# --positions 20 --format csv --output FILE` (10 004 569 designs; quick: 316 x 316 = 99 856) in a new
+# process with the default memory budget, its CSV into a temporary directory. Reported: the wall time
+# (the timed run), designs per second, the peak resident set size of that process (ru_maxrss from
+# os.wait4, :func:`gearmesh.verify.memory.peak_rss`) and the cost model's estimate beside it. One run
+# (a new process each time, so no warm-up). A refusal up front (exit 2) is reported with its reason.
+
+
+def _setup_sweep_memory(params: Mapping[str, Any]) -> dict[str, Any]:
+    from .memory import sweep_argv
+
+    return {
+        "argv": sweep_argv(params["side"], params["format"], "--positions", str(params["positions"])),
+        **params,
+    }
+
+
+def _run_sweep_memory(state: dict[str, Any]) -> Any:
+    from .memory import measure
+
+    return measure(state["argv"], lift_budget=False, allow_refusal=True)
+
+
+def _sweep_memory_metrics(result: Mapping[str, Any]) -> dict[str, Any]:
+    return {
+        "peak_rss_bytes": result["peak_rss_bytes"],
+        "estimate_bytes": result["estimate_bytes"],
+        "run_wall_s": result["wall_s"],
+        "designs_per_s": result["n_designs"] / result["wall_s"],
+        "refused": result["stderr"].strip() if result["exit"] != 0 else "",
+    }
+
+
+register(
+    BenchCase(
+        name="sweep_memory",
+        description="`gearmesh sweep` of 3163 x 3163 designs (cn, ln), 20 positions, CSV to a file: time and peak RSS",
+        setup=_setup_sweep_memory,
+        run=_run_sweep_memory,
+        params={"side": 3163, "format": "csv", "positions": 20},
+        quick_params={"side": 316},
+        work=lambda p: {
+            "designs": int(p["side"]) ** 2,
+            "positions": int(p["side"]) ** 2 * int(p["positions"]),
+        },
+        max_repeats=1,
+        warmup=False,
+        metrics=_sweep_memory_metrics,
+    )
+)
+register_target(
+    Target(
+        case="sweep_memory",
+        metric="peak_rss_bytes",
+        op="<=",
+        limit=2 * 2**30,
+        label="sweep (CSV) peak resident memory <= 2 GiB",
+    )
+)
 
 
 if __name__ == "__main__":  # pragma: no cover - python -m gearmesh.verify.bench [--quick] [--json]
