@@ -17,6 +17,7 @@ nav:
   - Spectra and exports for dynamic models: spectra.md
   - Commands: commands.md
   - Inputs: inputs.md
+  - Limits and memory: limits.md
   - The model: model.md
   - Helical gears: helical.md
   - Finite element tier: fe.md

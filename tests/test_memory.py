@@ -31,6 +31,7 @@ from gearmesh.io.stream import Spill, write_design_csv, write_design_json
 from gearmesh.io.text import DesignText, design_text
 from gearmesh.studies import SweepSpec, memory, plan_sweep, sweep, sweep_chunks
 
+MESH_MEMORY = importlib.import_module("gearmesh.mesh.memory")
 SWEEP = importlib.import_module("gearmesh.studies.sweep")  # the module (gearmesh.studies.sweep is the function)
 PAIR = quiet_preset(M1)
 
@@ -198,7 +199,7 @@ def test_estimate_above_the_budget_is_refused_before_any_work(tmp_path, capsys, 
 
 def test_default_budget_is_refused_up_front(tmp_path, capsys, monkeypatch):
     _no_work(monkeypatch)
-    monkeypatch.setattr(memory, "DEFAULT_MEMORY_BUDGET", 64 * 2**20)
+    monkeypatch.setattr(MESH_MEMORY, "DEFAULT_MEMORY_BUDGET", 64 * 2**20)
     code = main(["sweep", M1, "--set", "cn=0:1.8:1000", "--set", "ln=0:1.4:1000", "--plot", str(tmp_path / "f.png")])
     err = capsys.readouterr().err
     assert code == 2 and "1,000,000 designs" in err and "budget is 0.0625 GiB" in err
@@ -207,7 +208,7 @@ def test_default_budget_is_refused_up_front(tmp_path, capsys, monkeypatch):
 
 def test_memory_budget_is_2_gib_or_half_the_physical_memory(monkeypatch):
     pages = {"SC_PAGE_SIZE": 4096}
-    monkeypatch.setattr(memory.os, "sysconf", lambda name: pages.get(name, 0) or pages["phys"])
+    monkeypatch.setattr(MESH_MEMORY.os, "sysconf", lambda name: pages.get(name, 0) or pages["phys"])
     pages["phys"] = 24 * 2**30 // 4096
     assert memory.memory_budget() == 2 * 2**30
     pages["phys"] = 2 * 2**30 // 4096
@@ -414,3 +415,63 @@ def test_small_map_and_compare_run_with_the_model(tmp_path, capsys):
         assert main([*argv, "--format", "csv", "--output", str(tmp_path / "o.csv"), "--memory-budget-GiB", "0.5"]) == 0
     assert main(["map", M1, "--rp", "--cn", "0:1.8:5", "--ln", "0:1.4:4", "--memory-budget-GiB", "0.001"]) == 2
     assert "budget is 0.001 GiB" in capsys.readouterr().err
+
+
+# --- mesh -------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("argv", "what"),
+    [
+        (["--positions", "2000000", "--format", "json"], "the mesh analysis of 2,000,000 positions x 1 mesh periods"),
+        (["--positions", "60000", "--revolution", "--format", "json"], "the mesh analysis of 60,000 positions x 30 mesh periods"),
+    ],
+)
+def test_mesh_is_refused_before_any_work(tmp_path, capsys, monkeypatch, argv, what):
+    import gearmesh.mesh as mesh_package
+
+    def fail(*a, **k):
+        raise AssertionError("work was done")
+
+    monkeypatch.setattr(mesh_package, "analyse", fail)
+    out = tmp_path / "o.json"
+    code = main(["mesh", M1, *argv, "--output", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and not out.exists() and not list(tmp_path.iterdir())
+    assert err.count("\n") == 1 and what in err and "GiB of memory (estimated); the budget is 2 GiB" in err
+
+
+def test_mesh_positions_limit_comes_before_the_budget(capsys):
+    assert main(["mesh", M1, "--positions", "100000", "--revolution", "--memory-budget-GiB", "0.001"]) == 2
+    err = capsys.readouterr().err
+    assert "3,000,000 positions; the limit is 2,000,000" in err and "GiB" not in err
+
+
+def test_mesh_estimate_grows_with_positions_slices_and_cracks():
+    from gearmesh.mesh.memory import MESH_COEFFICIENTS, estimate, mesh_features
+    helical = quiet_preset("iso-tr-6336-30-example-1")
+    base = estimate(mesh_features(PAIR, 1000, 1, 1, "csv"), MESH_COEFFICIENTS)
+    assert estimate(mesh_features(PAIR, 100_000, 1, 1, "csv"), MESH_COEFFICIENTS) > base
+    assert estimate(mesh_features(PAIR, 1000, 1, 1, "json", cracked=True), MESH_COEFFICIENTS) > estimate(
+        mesh_features(PAIR, 1000, 1, 1, "json"), MESH_COEFFICIENTS
+    )
+    assert estimate(mesh_features(helical, 1000, 1, 100, "csv"), MESH_COEFFICIENTS) > estimate(
+        mesh_features(helical, 1000, 1, 30, "csv"), MESH_COEFFICIENTS
+    )
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["mesh", M1, "--positions", "300000", "--format", "json", "--output", "o.json"],
+        ["mesh", M1, "--positions", "10000", "--revolution", "--format", "csv", "--output", "o.csv", "--plot", "f.png"],
+        ["mesh", "iso-tr-6336-30-example-1", "--positions", "10000", "--format", "json", "--output", "o.json"],
+    ],
+)
+def test_mesh_model_bounds_measured_peaks(argv):
+    """The estimate is above the measured peak and within a factor 1.6 of it."""
+    from gearmesh.verify.memory import measure
+
+    p = measure(argv, timeout=300)
+    assert p["peak_rss_bytes"] < p["estimate_bytes"] < 1.6 * p["peak_rss_bytes"], p

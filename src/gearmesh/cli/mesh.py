@@ -9,7 +9,16 @@ from typing import Any
 
 from .. import schema
 from ..errors import InputError
-from .common import Outputs, add_field_flag, field_value, floats, load, torque
+from .common import (
+    Outputs,
+    add_field_flag,
+    add_memory_budget,
+    field_value,
+    floats,
+    load,
+    memory_budget,
+    torque,
+)
 
 HELP = "one loaded mesh cycle: stiffness, load sharing, LSTE"
 EXAMPLE = (
@@ -88,6 +97,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="PATH",
         help="write the contact pattern (line load over roll angle and face width) of a pair with face slices",
     )
+    add_memory_budget(p)
 
 
 def options_from(case: Any, args: argparse.Namespace) -> Any:
@@ -156,6 +166,54 @@ def cracks_from(case: Any, text: str | None, options: Any) -> tuple[Any, ...]:
     return (*case.cracks, tc)
 
 
+def _extent(args: argparse.Namespace, case: Any, devs: Any, cracks: Any, face: int | None) -> tuple[int, int]:
+    """The mesh periods of the span that the analysis will take and its face slices."""
+    from ..deviations import span_for, span_periods
+    from ..mesh import face_slices
+
+    span = span_for(args.span or case.analysis.span, cracks, devs, warn_short=False)
+    return span_periods(case.pair, span), face_slices(
+        case.pair, face, lead=devs is not None and devs.has_lead
+    )
+
+
+def memory_features(
+    args: argparse.Namespace, case: Any, positions: int, devs: Any, cracks: Any, face: int | None
+) -> dict[str, float]:
+    """The sizes the memory of this run grows with (:func:`gearmesh.mesh.memory.mesh_features`)."""
+    from ..mesh.memory import mesh_features
+
+    n_periods, slices = _extent(args, case, devs, cracks, face)
+    fmt = "table" if args.fourier is not None or args.spectrum is not None else args.format
+    return mesh_features(
+        case.pair, positions, n_periods, slices, fmt, cracked=bool(cracks), plot=bool(args.plot)
+    )
+
+
+def check_memory(
+    args: argparse.Namespace,
+    case: Any,
+    positions: int,
+    devs: Any,
+    cracks: Any,
+    face: int | None,
+    positions_name: str,
+) -> None:
+    """Refuse, before any work, a run of more positions than an analysis takes
+    (:func:`gearmesh.mesh.check_size`) or estimated above the memory budget (:mod:`gearmesh.mesh.memory`)."""
+    from ..mesh import check_size
+    from ..mesh.memory import MESH_COEFFICIENTS, check_budget, estimate
+
+    n_periods, _ = _extent(args, case, devs, cracks, face)
+    check_size(positions, n_periods, positions_name)
+    check_budget(
+        f"the mesh analysis of {positions:,} positions x {n_periods:,} mesh periods",
+        estimate(memory_features(args, case, positions, devs, cracks, face), MESH_COEFFICIENTS),
+        "use fewer positions or a shorter span",
+        memory_budget(args),
+    )
+
+
 def run(args: argparse.Namespace) -> int:
     from ..io.export import crack_effect_record, dumps, mesh_record, mesh_summary
     from ..io.text import crack_text, mesh_text
@@ -193,6 +251,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(
             "--contact-pattern needs face slices (a helical pair, lead deviations or --face-slices)"
         )
+    check_memory(args, case, positions, devs, cracks, face, positions_name)
     an = analyse(
         case.pair,
         t,

@@ -203,8 +203,9 @@ def _library() -> str:
         f"  budget: {DEFAULT_MEMORY_BUDGET / 2**30:g} GiB or half the physical memory, whichever is smaller**, or",
         "  `--memory-budget-GiB`. In Python, `gearmesh.studies.sweep` returns the whole table (8 bytes per",
         "  column and design); `sweep_chunks` yields it a chunk at a time.",
-        "* `gearmesh map` (the Rp map, the Harris map) and `gearmesh compare` hold their whole result and",
-        "  its text: their memory grows with the designs, loads and positions. They are refused up front",
+        "* `gearmesh mesh`, `gearmesh map` (the Rp map, the Harris map) and `gearmesh compare` hold their",
+        "  whole result and its text: their memory grows with the designs, loads, positions and face slices",
+        "  (a mesh analysis to JSON takes about 3 kB per position, to CSV 1.7 kB). They are refused up front",
         "  by the same budget, from models of their own fitted the same way.",
         "",
     ]

@@ -107,7 +107,7 @@ def run(args: argparse.Namespace) -> int:
     from ..io.stream import write_design_csv, write_design_json
     from ..io.text import DesignText
     from ..studies import join_tables, sweep_chunks
-    from ..studies.memory import check_budget, estimate
+    from ..studies.memory import SWEEP_COEFFICIENTS, check_budget, estimate
 
     case = load(args.config)
     Outputs.check(args.output, figures=[args.plot])
@@ -115,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
     plan, curves = plan_from(args, case)
     check_budget(
         f"the sweep of {plan.n_designs:,} designs",
-        estimate(memory_features(args, plan)),
+        estimate(memory_features(args, plan), SWEEP_COEFFICIENTS),
         "write --format csv or table without --plot, or sweep fewer designs",
         budget,
     )

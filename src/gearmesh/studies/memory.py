@@ -21,12 +21,10 @@ the physical memory, whichever is smaller, or ``--memory-budget-GiB``).
 from __future__ import annotations
 
 import math
-import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
-from ..errors import InputError
-from ..schema.limits import DEFAULT_MEMORY_BUDGET
+from ..mesh.memory import MARGIN, check_budget, check_format, design_springs, estimate, memory_budget
 from . import batch
 
 if TYPE_CHECKING:
@@ -50,8 +48,6 @@ __all__ = [
     "sweep_features",
     "sweep_memory",
 ]
-
-MARGIN = 1.15  # the estimate is the fitted model times this (for machines and cases not measured)
 
 # bytes per unit of each feature: fitted by `python -m gearmesh.verify.memory --fit` (2 cores, 24 GiB,
 # Linux, Python 3.11, numpy 2) and rounded up; the runs and their figures are in docs/limits.md
@@ -99,30 +95,6 @@ COMPARE_COEFFICIENTS: dict[str, float] = {
 }
 
 
-def memory_budget(given: float | None = None) -> int:
-    """The budget [bytes]: ``given`` (bytes, from ``--memory-budget-GiB``), else
-    :data:`~gearmesh.schema.limits.DEFAULT_MEMORY_BUDGET` (2 GiB) or half the physical memory,
-    whichever is smaller."""
-    if given is not None:
-        return int(given)
-    try:
-        physical = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
-    except (ValueError, OSError, AttributeError):  # pragma: no cover - platforms without sysconf
-        return DEFAULT_MEMORY_BUDGET
-    return int(min(DEFAULT_MEMORY_BUDGET, physical // 2)) if physical > 0 else DEFAULT_MEMORY_BUDGET
-
-
-def design_springs(
-    pair: GearPair, span_positions: int, n_periods: int, n_face_slices: int
-) -> tuple[int, int]:
-    """The springs of one design on a stiffness model: at its positions (positions over the span x
-    tooth-pair slots, as the contact grid counts them, x face slices) and, at most, at the path-end
-    events of its corner-contact check (periods x slices events of slots + 1 pairs x slices
-    springs, at the approach and at the recess)."""
-    slots = math.floor(pair.total_contact_ratio) + 1
-    return span_positions * slots * n_face_slices, 2 * n_periods * n_face_slices * (slots + 1) * n_face_slices
-
-
 def _blocks(cells: int, events: int, group: int) -> dict[str, float]:
     """The springs of one block of the evaluator (at most ``group`` designs, and as many as its
     :data:`~gearmesh.studies.batch.MEMORY_BUDGET` allows) and, where a group takes several blocks,
@@ -133,11 +105,6 @@ def _blocks(cells: int, events: int, group: int) -> dict[str, float]:
         "block_events": float(block * events),
         "repeat_springs": float(block * (cells + events) if block < group else 0),
     }
-
-
-def _check_output(output: str) -> None:
-    if output not in ("csv", "json", "table"):
-        raise InputError(f"output format {output!r} is not one of csv, json, table")
 
 
 def sweep_features(
@@ -152,7 +119,7 @@ def sweep_features(
     """
     from .sweep import SWEEP_CHUNK
 
-    _check_output(output)
+    check_format(output)
     n = plan.n_designs
     cells, events = design_springs(plan.pair, plan.span_positions, plan.n_periods, plan.n_face_slices)
     chunk = min(n, SWEEP_CHUNK)
@@ -185,7 +152,7 @@ def rp_map_features(
 ) -> dict[str, float]:
     """The sizes of a ``gearmesh map --rp`` run: ``n_designs`` (Cn x Ln) evaluated as one table on
     one stiffness model of ``n_positions`` positions, the map and its output text held whole."""
-    _check_output(output)
+    check_format(output)
     cells, events = design_springs(pair, n_positions, 1, n_face_slices)
     return {
         "base": 1.0,
@@ -204,7 +171,7 @@ def harris_features(
     """The sizes of a ``gearmesh map --harris`` run: one mesh result of ``n_positions`` positions per
     load, all held, and their output text; ``plot`` is the number of maps drawn (0, 1, or 2 with the
     unmodified pair beside the relief)."""
-    _check_output(output)
+    check_format(output)
     cells, _ = design_springs(pair, n_positions, 1, n_face_slices)
     results = n_torques * max(1, plot)
     return {
@@ -223,7 +190,7 @@ def compare_features(designs: Sequence[Design], output: str, *, plot: bool = Fal
     from ..deviations import span_for, span_periods
     from ..mesh import face_slices
 
-    _check_output(output)
+    check_format(output)
     positions = cells = 0
     for d in designs:
         n_periods = span_periods(d.pair, span_for(d.span, d.cracks, d.deviations, warn_short=False))
@@ -241,22 +208,6 @@ def compare_features(designs: Sequence[Design], output: str, *, plot: bool = Fal
     }
 
 
-def estimate(features: Mapping[str, float], coefficients: Mapping[str, float] = SWEEP_COEFFICIENTS) -> int:
-    """Peak resident memory [bytes] of a run with ``features``: the model times :data:`MARGIN`."""
-    return math.ceil(MARGIN * sum(coefficients[k] * v for k, v in features.items()))
-
-
 def sweep_memory(plan: SweepPlan, output: str, *, plot: bool = False, curves: bool = False) -> int:
     """Estimated peak resident memory [bytes] of ``gearmesh sweep`` with ``plan``, writing ``output``."""
-    return estimate(sweep_features(plan, output, plot=plot, curves=curves))
-
-
-def check_budget(what: str, needed: int, advice: str, budget: int | None = None) -> None:
-    """Refuse, in one line, a run whose estimate ``needed`` [bytes] exceeds ``budget`` (default
-    :func:`memory_budget`)."""
-    limit = memory_budget() if budget is None else budget
-    if needed > limit:
-        raise InputError(
-            f"{what} needs about {needed / 2**30:.3g} GiB of memory (estimated); the budget is "
-            f"{limit / 2**30:.3g} GiB: {advice}, or raise --memory-budget-GiB"
-        )
+    return estimate(sweep_features(plan, output, plot=plot, curves=curves), SWEEP_COEFFICIENTS)

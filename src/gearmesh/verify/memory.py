@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import schema
 from ..errors import InputError
 from ..studies.memory import estimate
 
@@ -130,6 +131,16 @@ def features_of(argv: Sequence[str]) -> tuple[dict[str, float], dict[str, float]
         from ..cli import compare as compare_cli
 
         return compare_cli.memory_features(args, compare_cli.designs_from(args)), memory.COMPARE_COEFFICIENTS
+    if args.command == "mesh":
+        from ..cli import mesh as mesh_cli
+        from ..mesh.memory import MESH_COEFFICIENTS
+
+        case = load(args.pair)
+        devs = mesh_cli.tip_relief(case, args.tip_relief)
+        cracks = mesh_cli.cracks_from(case, args.crack, mesh_cli.options_from(case, args))
+        face = mesh_cli.field_value(schema.pair.FACE_SLICES, args.face_slices) or case.analysis.n_face_slices
+        n = args.positions if args.positions is not None else case.analysis.positions_or(400)
+        return mesh_cli.memory_features(args, case, int(n), devs, cracks, face), MESH_COEFFICIENTS
     raise InputError(f"no memory model for gearmesh {args.command}")
 
 
@@ -342,7 +353,26 @@ def _campaign() -> dict[str, list[list[str]]]:
             "--quiet",
         ]
     )
-    return {"sweep": sweeps, "rp": rp, "harris": harris, "compare": compare}
+    mesh: list[list[str]] = []
+    for positions in ("1000", "100000", "500000", "1000000", "2000000"):
+        for fmt in ("csv", "json", "table"):
+            mesh.append(_mesh(PRESET, fmt, "--positions", positions))
+    for positions in ("100000", "1000000"):
+        mesh.append(_mesh(PRESET, "table", "--positions", positions, "--plot", "f.png"))
+    mesh.append(_mesh(PRESET, "csv", "--positions", "10000", "--revolution"))
+    mesh.append(_mesh(PRESET, "table", "--positions", "20000", "--revolution", "--plot", "f.png"))
+    mesh.append(_mesh(PRESET, "json", "--positions", "20000", "--revolution", "--spectrum", "lste"))
+    mesh.append(_mesh(PRESET, "json", "--positions", "5000", "--crack", "2,1,1,60"))
+    mesh.append(_mesh(PRESET, "csv", "--positions", "5000", "--crack", "2,1,1,60", "--plot", "f.png"))
+    for positions in ("2000", "20000"):
+        for fmt in ("csv", "json"):
+            mesh.append(_mesh("iso-tr-6336-30-example-1", fmt, "--positions", positions))
+    mesh.append(_mesh("iso-tr-6336-30-example-1", "table", "--positions", "20000", "--face-slices", "100"))
+    return {"sweep": sweeps, "rp": rp, "harris": harris, "compare": compare, "mesh": mesh}
+
+
+def _mesh(preset: str, fmt: str, *extra: str) -> list[str]:
+    return ["mesh", preset, "--format", fmt, "--output", f"out.{fmt}", *extra]
 
 
 CAMPAIGN: dict[str, list[list[str]]] = _campaign()
