@@ -132,6 +132,16 @@ def check_designs(pair: GearPair, arrays: dict[str, np.ndarray]) -> None:
             )
 
 
+def check_curves(n_designs: int, n_positions: int) -> None:
+    """Refuse per-position curves (LSTE and mesh stiffness) of more than :data:`CURVE_LIMIT` bytes."""
+    if n_designs * n_positions * 8 * 2 > CURVE_LIMIT:
+        raise InputError(
+            f"per-position curves for {n_designs} designs x {n_positions} positions need about "
+            f"{n_designs * n_positions * 16 / 2**30:.3g} GiB; the limit is {CURVE_LIMIT / 2**30:.0f} GiB "
+            "(ask for summaries only, or fewer designs or positions)"
+        )
+
+
 @dataclass(frozen=True, slots=True)
 class _Designs:
     """The per-design inputs of a batch (one value per design each)."""
@@ -258,13 +268,13 @@ class ReliefEvaluator:
         z = model.grid.slice_z
         index = model.pair_index[..., None]
         force = torque / self.pair.pinion.base_radius
-        chunk = max(1, int(MEMORY_BUDGET // (p * n * nf * 8 * 10)))
-        if curves and d * p * 8 * 2 > CURVE_LIMIT:
-            raise InputError(
-                f"per-position curves for {d} designs x {p} positions need about "
-                f"{d * p * 16 / 2**30:.3g} GiB; the limit is {CURVE_LIMIT / 2**30:.0f} GiB "
-                "(ask for summaries only, or fewer designs or positions)"
-            )
+        events = model.events
+        # springs of one design: its positions, and the path-end events of its corner check
+        # (periods x slices events of slots x slices springs for a pair with face slices)
+        springs = p * n * nf + events.k_approach.size + events.k_recess.size
+        chunk = max(1, int(MEMORY_BUDGET // (springs * 8 * 10)))
+        if curves:
+            check_curves(d, p)
         cols: dict[str, np.ndarray] = {
             name: np.empty(d) for name in OUTPUT_COLUMNS if name not in ("rp", "face_load_factor")
         }
@@ -276,7 +286,6 @@ class ReliefEvaluator:
         out_curves = {"lste": np.empty((d, p)), "mesh_stiffness": np.empty((d, p))} if curves else {}
         high = math.ceil(self.pair.contact_ratio - 1e-12)
         harm_idx = np.array([1, 2, 3]) * model.n_periods
-        events = model.events
         base_pos = self._base(s, index, z)
         event_bases = (
             self._base(events.arrive_s, events.arrive_index, events.arrive_z),
