@@ -294,16 +294,23 @@ def test_misalignment_that_leaves_one_slice_loaded_is_refused(capsys):
         quiet(analyse, pair, 300.0, 40, deviations=PairDeviations(mesh_misalignment=5e-3))
 
 
-def test_montecarlo_refuses_helical_pairs_and_lead_deviations():
-    """The tolerance study evaluates one face slice per tooth pair: a helical pair or a spur pair
-    with lead deviations is refused, not analysed as if it were straight."""
+def test_montecarlo_analyses_helical_pairs_and_lead_deviations_on_face_slices():
+    """The tolerance study of a helical pair, or of a spur pair with lead deviations, runs on the
+    face slices analyse() would use (it refused both before) and draws the helix deviations; a
+    spur pair without them keeps one slice and draws none (its samples are what they were).
+    The results themselves are checked in test_montecarlo_helical.py."""
     from gearmesh.studies.montecarlo import MonteCarloSpec, tolerance_study
 
     spec = MonteCarloSpec(tolerance_class=6, positions=16)
-    with pytest.raises(InputError, match="helical pairs are not supported"):
-        tolerance_study(iso_tr(), 3000.0, spec)
-    with pytest.raises(InputError, match="lead deviations"):
-        tolerance_study(preset(M1).pair, 150.0, spec, deviations=PairDeviations(mesh_misalignment=5e-6))
+    helical = quiet(tolerance_study, iso_tr(), 3000.0, dataclasses.replace(spec, span="revolution"))
+    assert helical.model.grid.n_slices == 30 and helical.draws_helix
+    spur = preset(M1).pair
+    tilted = tolerance_study(spur, 150.0, spec, deviations=PairDeviations(mesh_misalignment=5e-6))
+    assert tilted.model.grid.n_slices == 30 and tilted.draws_helix
+    plain = tolerance_study(spur, 150.0, spec)
+    assert plain.model.grid.n_slices == 1 and not plain.draws_helix
+    cols = tilted.evaluate(0, 2)
+    assert np.all(np.isfinite(cols["lste_ptp"]))
 
 
 def test_random_iso1328_helix_deviations(tmp_path):

@@ -42,6 +42,7 @@ import numpy as np
 from .. import schema
 from ..errors import InputError
 from ..geometry import Gear, GearPair
+from .lead import helix_form_wave
 from .relief import ProfileModification, _rolls
 from .teeth import MemberDeviations, PairDeviations, tooth_numbers
 
@@ -49,6 +50,7 @@ __all__ = [
     "DISTRIBUTIONS",
     "DeviationSamples",
     "draw_member",
+    "helix_from_uniforms",
     "iso1328_tolerances",
     "member_from_uniforms",
     "random_deviations",
@@ -141,6 +143,27 @@ def member_from_uniforms(
     }
 
 
+def helix_from_uniforms(
+    tol: Mapping[str, float], u: np.ndarray, distribution: str = "uniform"
+) -> dict[str, np.ndarray]:
+    """Per-tooth helix deviations of many samples of one member from their uniform draws.
+
+    ``u`` has shape (samples, 3, z): the draws of the helix slope, helix form and helix form
+    phase of each tooth. Returns ``helix_slope`` f_Hbeta in [-fHbetaT, fHbetaT] [m],
+    ``helix_form`` f_Fbeta (peak-to-valley of a one-wave sine across the face) in [0, fFbetaT]
+    [m] and ``helix_form_phase`` [rad], each (samples, z). With ``uniform`` these are exactly
+    the draws of :func:`random_deviations` with ``helix``; ``normal`` spreads them as
+    :func:`member_from_uniforms` spreads the profile slope and form.
+    """
+    schema.montecarlo.DISTRIBUTION.check(distribution, "distribution")
+    form = u[:, 1] if distribution == "uniform" else np.abs(_spread(u[:, 1], distribution))
+    return {
+        "helix_slope": _spread(u[:, 0], distribution) * tol["helix_slope"],
+        "helix_form": form * tol["helix_form"],
+        "helix_form_phase": 2.0 * math.pi * u[:, 2],
+    }
+
+
 def draw_member(
     tol: Mapping[str, float], n_teeth: int, rng: np.random.Generator, distribution: str = "uniform"
 ) -> dict[str, np.ndarray]:
@@ -215,15 +238,24 @@ class DeviationSamples:
     """Per-tooth deviations of both members for many samples (arrays (samples, z), SI).
 
     ``pinion`` and ``gear`` map ``position``, ``profile_slope``, ``profile_form`` [m] and
-    ``form_phase`` [rad] to arrays of one row per sample; :meth:`errors` evaluates them at the
-    springs of a mesh as :meth:`gearmesh.deviations.ResolvedDeviations.errors` does for one
-    sample, and :meth:`deviations` gives one sample as :class:`PairDeviations`.
+    ``form_phase`` [rad] to arrays of one row per sample, and, when the helix was drawn,
+    ``helix_slope``, ``helix_form`` [m] and ``helix_form_phase`` [rad] too; :meth:`errors`
+    evaluates them at the springs of a mesh without face slices as
+    :meth:`gearmesh.deviations.ResolvedDeviations.errors` does for one sample,
+    :meth:`face_errors` at face slices (lead deviations included), and :meth:`deviations`
+    gives one sample as :class:`PairDeviations`.
     """
 
     pinion: dict[str, np.ndarray]
     gear: dict[str, np.ndarray]
     first: int = 0
     form_waves: float = 1.0
+    helix_form_waves: float = 1.0
+
+    @property
+    def has_helix(self) -> bool:
+        """True if the helix deviations were drawn."""
+        return "helix_slope" in self.pinion
 
     @property
     def n_samples(self) -> int:
@@ -240,6 +272,9 @@ class DeviationSamples:
         mod = modification or ProfileModification()
 
         def member(d: dict[str, np.ndarray]) -> MemberDeviations:
+            def helix(key: str) -> np.ndarray | None:
+                return np.array(d[key][row]) if key in d else None
+
             return MemberDeviations(
                 modification=mod,
                 form_waves=self.form_waves,
@@ -247,6 +282,10 @@ class DeviationSamples:
                 profile_slope=np.array(d["profile_slope"][row]),
                 profile_form=np.array(d["profile_form"][row]),
                 form_phase=np.array(d["form_phase"][row]),
+                helix_slope=helix("helix_slope"),
+                helix_form=helix("helix_form"),
+                helix_form_phase=helix("helix_form_phase"),
+                helix_form_waves=self.helix_form_waves,
             )
 
         return PairDeviations(pinion=member(self.pinion), gear=member(self.gear))
@@ -294,6 +333,67 @@ class DeviationSamples:
         c = [x[:, tooth][:, :, None, :] for x in coef]  # (B, K, 1, N)
         return c[0] + c[1] * u + c[2] * np.sin(a) + c[3] * np.cos(a)
 
+    def face_errors(
+        self,
+        pair: GearPair,
+        s: np.ndarray,
+        pair_index: np.ndarray,
+        z: np.ndarray,
+        z_index: np.ndarray,
+    ) -> np.ndarray:
+        """Composite errors [m] of every sample at springs on face slices, lead deviations included.
+
+        The spring at LOA position ``s`` of pair ``pair_index`` lies at ``z[z_index]`` [m] from
+        face A (``s``, ``pair_index`` and ``z_index`` broadcast; ``z`` (L,) are the few distinct
+        distances, the slice centres). Returns (samples, *broadcast shape). The per-tooth
+        profile terms are gathered at the shape of ``pair_index`` and the profile basis is
+        evaluated at the shape of ``s``, the form sine expanded as in :meth:`periodic_errors`:
+        a ``pair_index`` of shape (P, N, 1) against ``s`` of (P, N, S) gathers once per pair,
+        not once per slice, and ``s`` of one mesh period (1, Q, N, S) against ``pair_index``
+        (K, Q, N, 1) evaluates the basis once per period. The helix slope and form of each tooth
+        are tabulated at the distances ``z`` once (:meth:`lead_table`) and gathered. Equal to
+        the single-sample path to rounding (1e-14 of the largest error), not bitwise.
+        """
+        s = np.asarray(s, dtype=float)
+        tp, tg = tooth_numbers(pair, np.asarray(pair_index))
+        e = self._expanded(pair, "pinion", tp - 1, s)
+        e = e + self._expanded(pair, "gear", tg - 1, pair.line_of_action_length - s)
+        if self.has_helix:
+            zi = np.asarray(z_index)
+            e = e + self.lead_table(pair, "pinion", z)[:, tp - 1, zi]
+            e = e + self.lead_table(pair, "gear", z)[:, tg - 1, zi]
+        return e
+
+    def lead_table(self, pair: GearPair, member: str, z: np.ndarray) -> np.ndarray:
+        """Helix slope and form deviation [m] of every sample and tooth of ``member`` at distances
+        ``z`` [m] from face A: shape (samples, teeth, len(z)); the formula of
+        :meth:`gearmesh.deviations.ResolvedProfile.lead`, element by element."""
+        d = self.pinion if member == "pinion" else self.gear
+        u = np.asarray(z, dtype=float) / pair.face_width
+        e = d["helix_slope"][:, :, None] * (u - 0.5)
+        return e + helix_form_wave(
+            u, d["helix_form"][:, :, None], self.helix_form_waves, d["helix_form_phase"][:, :, None]
+        )
+
+    def _expanded(self, pair: GearPair, member: str, tooth: np.ndarray, xi: np.ndarray) -> np.ndarray:
+        """Position and profile terms of ``member``: per-tooth coefficients (samples, *tooth.shape)
+        times the basis 1, u, sin a, cos a at ``xi`` (broadcasting with ``tooth``)."""
+        r = _rolls(pair, member)  # type: ignore[arg-type]
+        d = self.pinion if member == "pinion" else self.gear
+        u = (xi - r.sap) / (r.eap - r.sap)
+        a = 2 * math.pi * self.form_waves * u
+        half = 0.5 * d["profile_form"]
+        c = [
+            x[:, tooth]
+            for x in (
+                d["position"],
+                d["profile_slope"],
+                half * np.cos(d["form_phase"]),
+                half * np.sin(d["form_phase"]),
+            )
+        ]
+        return c[0] + c[1] * u + c[2] * np.sin(a) + c[3] * np.cos(a)
+
     def _profile(self, pair: GearPair, member: str, tooth: np.ndarray, xi: np.ndarray) -> np.ndarray:
         r = _rolls(pair, member)  # type: ignore[arg-type]
         d = self.pinion if member == "pinion" else self.gear
@@ -311,11 +411,16 @@ def sample_deviations(
     start: int,
     stop: int,
     distribution: str = "uniform",
+    *,
+    helix: bool = False,
 ) -> DeviationSamples:
     """Deviations of samples ``start`` .. ``stop - 1`` of both members within ``flank_class``.
 
     Each sample draws the pinion, then the gear (:func:`draw_member`) from its own stream
-    (:func:`sample_seed`), so sample ``i`` is the same whatever ``start`` and ``stop``.
+    (:func:`sample_seed`), so sample ``i`` is the same whatever ``start`` and ``stop``. With
+    ``helix``, each sample then draws, from the same stream after those, the helix deviations
+    of the pinion, then the gear (:func:`helix_from_uniforms`): the profile and pitch
+    deviations are the same with or without ``helix``.
 
     Examples
     --------
@@ -333,11 +438,19 @@ def sample_deviations(
     schema.montecarlo.DISTRIBUTION.check(distribution, "distribution")
     n = stop - start
     z1, z2 = pair.pinion.n_teeth, pair.gear.n_teeth
-    u = np.empty((n, 4 * (z1 + z2)))
+    n_profile, n_helix = 4 * (z1 + z2), (3 * (z1 + z2) if helix else 0)
+    u = np.empty((n, n_profile + n_helix))
     for row, i in enumerate(range(start, stop)):  # one stream per sample: one draw call each
-        u[row] = np.random.default_rng(sample_seed(seed, i)).random(4 * (z1 + z2))
+        rng = np.random.default_rng(sample_seed(seed, i))
+        u[row, :n_profile] = rng.random(n_profile)
+        if helix:
+            u[row, n_profile:] = rng.random(n_helix)
     out = {
         "pinion": member_from_uniforms(tol_p, u[:, : 4 * z1].reshape(n, 4, z1), distribution),
-        "gear": member_from_uniforms(tol_g, u[:, 4 * z1 :].reshape(n, 4, z2), distribution),
+        "gear": member_from_uniforms(tol_g, u[:, 4 * z1 : n_profile].reshape(n, 4, z2), distribution),
     }
+    if helix:
+        h = u[:, n_profile:]
+        out["pinion"].update(helix_from_uniforms(tol_p, h[:, : 3 * z1].reshape(n, 3, z1), distribution))
+        out["gear"].update(helix_from_uniforms(tol_g, h[:, 3 * z1 :].reshape(n, 3, z2), distribution))
     return DeviationSamples(pinion=out["pinion"], gear=out["gear"], first=start)

@@ -405,12 +405,7 @@ class MeshModel:
         """
         g = self.grid
         b = self.pair.face_width
-        path = self.pair.path
-        outer = [0, g.n_slices - 1]
-        h = 0.5 * g.slice_share[outer] * b * (self.pair.stagger if g.coverage is not None else 0.0)
-        s_end = g.contact_position[..., outer] + np.array([h[0], -h[1]])
-        inside = (s_end >= path.start) & (s_end <= path.end) & (k3[..., outer] > 0)
-        s_end = np.clip(s_end, path.start, path.end)
+        s_end, inside = self.face_end_points(k3)
         if devs is not None:
             e_end = devs.errors(s_end, g.pair_index[..., None], np.array([0.0, b]))
         else:
@@ -421,6 +416,24 @@ class MeshModel:
         k_per_width = np.where(inside, self.stiffness_at(s_end, g.pair_index[..., None]) / b, 0.0)
         defl = np.where(inside, np.maximum(delta[:, None, None] - e_end, 0.0), 0.0)
         return defl, k_per_width * defl
+
+    def face_end_points(self, k3: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Where the face ends A and B of every pair are checked (:meth:`solve`): their LOA
+        positions clipped onto the path [m] and whether each counts, both (P, N, 2).
+
+        An end lies half a slice beyond its outer slice's centre along the contact line; it
+        counts where it lies in the path and its outer slice has stiffness (``k3``, the model's
+        spring stiffness by default).
+        """
+        g = self.grid
+        k3 = self.spring_stiffness if k3 is None else k3
+        b = self.pair.face_width
+        path = self.pair.path
+        outer = [0, g.n_slices - 1]
+        h = 0.5 * g.slice_share[outer] * b * (self.pair.stagger if g.coverage is not None else 0.0)
+        s_end = g.contact_position[..., outer] + np.array([h[0], -h[1]])
+        inside = (s_end >= path.start) & (s_end <= path.end) & (k3[..., outer] > 0)
+        return np.clip(s_end, path.start, path.end), inside
 
     def _corner(self, force: float, devs: ResolvedDeviations | None) -> CornerContact:
         return corner_contact(self, force, devs)

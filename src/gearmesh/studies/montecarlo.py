@@ -49,7 +49,7 @@ from ..deviations import (
 from ..deviations.iso1328 import DeviationSamples, sample_deviations
 from ..errors import InputError
 from ..geometry import GearPair
-from ..mesh import MeshModel, PathEvents, check_size, face_slices, path_events, solve_batch, span_spectrum
+from ..mesh import MeshModel, PathEvents, check_size, face_slices, solve_batch, span_spectrum
 from ..stiffness import DEFAULT_OPTIONS, StiffnessOptions
 
 __all__ = [
@@ -119,6 +119,17 @@ class MonteCarloSpec:
         return self.tolerance_class
 
 
+_DRAWN = (
+    "position",
+    "profile_slope",
+    "profile_form",
+    "form_phase",
+    "helix_slope",
+    "helix_form",
+    "helix_form_phase",
+)
+
+
 def _no_errors(deviations: PairDeviations | None) -> None:
     """Refuse the case's own per-tooth errors: the study draws them."""
     if deviations is None:
@@ -127,16 +138,12 @@ def _no_errors(deviations: PairDeviations | None) -> None:
         md = getattr(deviations, member)
         if md is None:
             continue
-        given = [
-            k
-            for k in ("position", "profile_slope", "profile_form", "form_phase")
-            if getattr(md, k) is not None
-        ]
+        given = [k for k in _DRAWN if getattr(md, k) is not None]
         if given or md.tables:
             what = ", ".join(given + (["table"] if md.tables else []))
             raise InputError(
                 f"a tolerance study draws the per-tooth errors: remove the case's [errors.{member}] ({what}); "
-                "its tip and root relief are kept"
+                "its tip and root relief, lead modifications and misalignment are kept"
             )
 
 
@@ -179,18 +186,31 @@ def summaries(
     e_approach: np.ndarray,
     e_recess: np.ndarray,
     keys: Sequence[str] | None = None,
+    *,
+    ends: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> dict[str, np.ndarray]:
     """The columns of :data:`SAMPLE_COLUMNS` for rows of errors (one row per sample or design).
 
     ``force`` (R,) [N]; ``e_grid`` (R, P, N, S) [m] at the springs of ``model``; ``e_arrive`` (R, E)
-    at the arriving pair, ``e_approach`` (R, E, J) and ``e_recess`` (R, E, J0) at the pairs of the
-    path-end instants of ``events``. ``keys`` limits the output (all by default).
+    at the arriving contact, ``e_approach`` (R, E, J) and ``e_recess`` (R, E, J0) at the springs of
+    the path-end instants of ``events`` (the leaving spring at ``events.leave_col``). ``ends``, for
+    a model with face slices, is ``(inside, e_end)``: which face ends count (P, N, 2) and the errors
+    there (R, P, N, 2) (:meth:`~gearmesh.mesh.MeshModel.face_end_points`); the mesh stiffness then
+    takes the deflection at the face ends into account as :meth:`~gearmesh.mesh.MeshModel.solve`
+    does. ``keys`` limits the output (all by default).
     """
     p, n, nf = model.spring_stiffness.shape
     rows = len(force)
     k = model.spring_stiffness.reshape(p, n * nf)
     e = np.broadcast_to(e_grid, (rows, p, n, nf)).reshape(rows, p, n * nf)
     delta, kmesh, _ = solve_batch(k, e, force[:, None], nf)
+    if ends is not None:
+        # the most deflected point may be a face end, half a slice beyond the outer slice centres
+        inside, e_end = ends
+        d_end = np.max(np.where(inside, delta[:, :, None, None] - e_end, -np.inf), axis=(2, 3))
+        f = force[:, None]
+        with np.errstate(divide="ignore"):
+            kmesh = np.where(d_end > f / kmesh, f / d_end, kmesh)
     want = set(SAMPLE_COLUMNS if keys is None else keys)
     out: dict[str, np.ndarray] = {}
     if "lste_ptp" in want:
@@ -214,22 +234,54 @@ def summaries(
         d_a, _, _ = solve_batch(events.k_approach, e_approach, f)
         d_r, _, _ = solve_batch(events.k_recess, e_recess, f)
         ma = (e_arrive - d_a).min(axis=1)
-        mr = (e_recess[..., 0] - d_r).min(axis=1)
+        e_leave = e_recess[:, np.arange(e_recess.shape[1]), events.leave_col]
+        mr = (e_leave - d_r).min(axis=1)
         out["corner_approach"] = ma < 0
         out["corner_recess"] = mr < 0
         out["corner_margin"] = np.minimum(ma, mr)
     return {key: out[key] for key in SAMPLE_COLUMNS if key in out}
 
 
+ErrorSet = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, "np.ndarray | None"]
+
+
+def _fold(s: np.ndarray, k: int, tol: float) -> np.ndarray:
+    """``s`` (K R, ...) as (1, R, ...) if it repeats every R rows to ``tol``, else as (K, R, ...)."""
+    s4 = s.reshape(k, s.shape[0] // k, *s.shape[1:])
+    return s4[:1] if bool(np.all(np.abs(s4 - s4[:1]) <= tol)) else s4
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class _FaceSet:
+    """Points on face slices, laid out for :meth:`DeviationSamples.face_errors`: positions ``s``,
+    pair indices ``index`` and slice numbers ``zi`` broadcast to (K, R, ...) and the result is
+    reshaped to ``shape``. Where the positions repeat every mesh period ``s`` has one period
+    (1, R, ...), and where a pair's slices share their pair index (always) or their position
+    (spur pairs) those axes have length 1: the per-tooth and per-position terms are evaluated
+    once each, not once per spring."""
+
+    s: np.ndarray
+    index: np.ndarray
+    zi: np.ndarray
+    shape: tuple[int, ...]
+
+
 @dataclass(frozen=True, slots=True, eq=False)
 class _Points:
-    """Where errors are evaluated: the springs of the grid and the path-end instants."""
+    """Where errors are evaluated: the springs of the grid, the path-end instants and, with face
+    slices, the face ends of every pair (``face``: the grid, the arriving contacts, the approach
+    and recess springs, the face ends; ``z`` the slice centres, then faces A and B [m])."""
 
     s_grid: np.ndarray  # (P, N, S)
     i_grid: np.ndarray  # (P, N, 1)
     s_arrive: np.ndarray  # (E,)
     i_arrive: np.ndarray  # (E,)
     periodic: bool  # the grid repeats every mesh period (to 1e-12 pb; the first period's positions are used)
+    # with face slices: the points of own_errors (grid, arriving, approach, recess, face ends)
+    z: np.ndarray | None = None  # (S + 2,) [m], None without face slices
+    face: tuple[_FaceSet, ...] = ()
+    s_ends: np.ndarray | None = None  # (P, N, 2)
+    inside_ends: np.ndarray | None = None  # (P, N, 2)
 
     @classmethod
     def of(cls, model: MeshModel, events: PathEvents) -> _Points:
@@ -238,29 +290,87 @@ class _Points:
         idx = model.pair_index[..., None]
         k, p = model.n_periods, model.n_positions
         periodic = False
+        tol = 1e-12 * model.pair.path.base_pitch  # the angles k period + q step round differently
         if p % k == 0 and model.grid.uniform_slices:
             q = p // k
             s4 = s.reshape(k, q, *s.shape[1:])
             i4 = idx.reshape(k, q, *idx.shape[1:])
-            tol = 1e-12 * model.pair.path.base_pitch  # the angles k period + q step round differently
             periodic = bool(np.all(np.abs(s4 - s4[:1]) <= tol)) and bool(
                 np.array_equal(i4, np.broadcast_to(i4[:, :1], i4.shape))
             )
+        s_arrive = np.full(len(nn), model.pair.path.start)
+        n_s = model.grid.n_slices
+        if n_s == 1:
+            return cls(s_grid=s, i_grid=idx, s_arrive=s_arrive, i_arrive=nn, periodic=periodic)
+        z = np.concatenate([model.grid.slice_z, [0.0, model.pair.face_width]])
+        s_ends, inside = model.face_end_points()
+        n = model.grid.n_slots
+        kk = k if p % k == 0 else 1
+        # a spur pair's slices share their position: the profile terms are evaluated once per pair
+        s_g = s[..., :1] if model.grid.uniform_slices else s
+        face = [
+            _FaceSet(
+                s=_fold(s_g, kk, tol),
+                index=idx.reshape(kk, p // kk, n, 1),
+                zi=np.arange(n_s),
+                shape=(p, n, n_s),
+            ),
+            _FaceSet(s=s_arrive, index=nn, zi=np.tile(np.arange(n_s), len(nn) // n_s), shape=(len(nn),)),
+        ]
+        for s_ev, i_ev in (
+            (events.s_approach, events.index_approach),
+            (events.s_recess, events.index_recess),
+        ):
+            # the events are (mesh period, slice) and their springs (pair slot, slice), as
+            # path_events lays them out; a spring's pair index does not depend on its slice
+            e, m = s_ev.shape
+            shape3 = (e, m // n_s, n_s)
+            face.append(
+                _FaceSet(
+                    s=_fold(s_ev.reshape(shape3), model.n_periods, tol),
+                    index=i_ev.reshape(shape3)[..., :1].reshape(model.n_periods, -1, m // n_s, 1),
+                    zi=np.arange(n_s),
+                    shape=(e, m),
+                )
+            )
+        face.append(
+            _FaceSet(
+                s=_fold(s_ends, kk, tol),
+                index=idx.reshape(kk, p // kk, n, 1),
+                zi=np.array([n_s, n_s + 1]),
+                shape=(p, n, 2),
+            )
+        )
         return cls(
             s_grid=s,
             i_grid=idx,
-            s_arrive=np.full(len(nn), model.pair.path.start),
+            s_arrive=s_arrive,
             i_arrive=nn,
-            periodic=periodic,
+            periodic=p % k == 0 and face[0].s.shape[0] == 1,  # the grid's positions were folded
+            z=z,
+            face=tuple(face),
+            s_ends=s_ends,
+            inside_ends=inside,
         )
 
-    def errors(self, fn: Any, events: PathEvents) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """``fn(s, index)`` at the grid, the arriving pairs, the approach and the recess instants."""
+    def errors(self, fn: Any, events: PathEvents) -> ErrorSet:
+        """``fn(s, index, z)`` at the grid, the arriving contacts, the approach and the recess
+        instants and (with face slices) the face ends; ``z`` [m] is None without face slices."""
+        if self.z is None:
+            return (
+                fn(self.s_grid, self.i_grid, None),
+                fn(self.s_arrive, self.i_arrive, None),
+                fn(events.s_approach, events.index_approach, None),
+                fn(events.s_recess, events.index_recess, None),
+                None,
+            )
+        n_s = len(self.z) - 2
         return (
-            fn(self.s_grid, self.i_grid),
-            fn(self.s_arrive, self.i_arrive),
-            fn(events.s_approach, events.index_approach),
-            fn(events.s_recess, events.index_recess),
+            fn(self.s_grid, self.i_grid, self.z[:n_s]),
+            fn(self.s_arrive, self.i_arrive, events.arrive_z),
+            fn(events.s_approach, events.index_approach, events.z_approach),
+            fn(events.s_recess, events.index_recess, events.z_recess),
+            fn(self.s_ends, self.i_grid, self.z[n_s:]),
         )
 
 
@@ -269,7 +379,9 @@ class ToleranceStudy:
     """One gear pair, load and tolerance class; evaluates any range of samples (:meth:`evaluate`).
 
     Build with :func:`tolerance_study`. The object is small and picklable: a distributed run
-    sends it to every worker once.
+    sends it to every worker once. With face slices (helical pairs, lead modifications or
+    misalignment) and ``helix`` (the default), each sample also draws the helix slope and form
+    deviations of every tooth (:func:`~gearmesh.deviations.iso1328.sample_deviations`).
     """
 
     model: MeshModel
@@ -280,6 +392,7 @@ class ToleranceStudy:
     sidebands: int = 3
     span: str = "hunting"
     deviations: PairDeviations | None = None
+    helix: bool = True
     base: ResolvedDeviations | None = field(init=False, default=None)
     events: PathEvents = field(init=False)
     bins: dict[str, Any] = field(init=False)
@@ -295,7 +408,7 @@ class ToleranceStudy:
         _no_errors(self.deviations)
         pair = self.model.pair
         base = self.deviations.resolve(pair) if self.deviations is not None else None
-        events = path_events(self.model)
+        events = self.model.events  # cached on the model: nominal() and copies reuse it
         points = _Points.of(self.model, events)
         object.__setattr__(self, "base", base)
         object.__setattr__(self, "events", events)
@@ -305,7 +418,7 @@ class ToleranceStudy:
             "bins",
             _harmonic_bins(pair, self.model.n_periods, self.model.n_positions, self.sidebands),
         )
-        zero = (None, None, None, None)
+        zero = (None, None, None, None, None)
         object.__setattr__(
             self, "base_errors", points.errors(base.errors, events) if base is not None else zero
         )
@@ -333,12 +446,26 @@ class ToleranceStudy:
             f"{self.torque:g} N m)"
         )
 
+    @property
+    def draws_helix(self) -> bool:
+        """True if the samples draw helix deviations: ``helix`` and a mesh with face slices."""
+        return self.helix and self.model.grid.n_slices > 1
+
     def draw(self, start: int, stop: int) -> DeviationSamples:
         """The per-tooth deviations of samples ``start`` .. ``stop - 1``."""
-        return sample_deviations(self.pair, self.tolerance_class, self.seed, start, stop, self.distribution)
+        return sample_deviations(
+            self.pair,
+            self.tolerance_class,
+            self.seed,
+            start,
+            stop,
+            self.distribution,
+            helix=self.draws_helix,
+        )
 
     def sample(self, index: int) -> PairDeviations:
-        """Sample ``index`` as :class:`PairDeviations` (with the case's reliefs), for the single-sample path."""
+        """Sample ``index`` as :class:`PairDeviations` (with the case's reliefs, lead modifications
+        and misalignment), for the single-sample path."""
         one = self.draw(index, index + 1).deviations(0)
         if self.deviations is None:
             return one
@@ -347,12 +474,22 @@ class ToleranceStudy:
             drawn: MemberDeviations = getattr(one, m)
             case: MemberDeviations | None = getattr(self.deviations, m)
             members.append(
-                drawn if case is None else dataclasses.replace(drawn, modification=case.modification)
+                drawn
+                if case is None
+                else dataclasses.replace(drawn, modification=case.modification, lead=case.lead)
             )
-        return PairDeviations(pinion=members[0], gear=members[1])
+        return PairDeviations(
+            pinion=members[0],
+            gear=members[1],
+            mesh_misalignment=self.deviations.mesh_misalignment,
+            shaft_deflection=self.deviations.shaft_deflection,
+        )
 
-    def own_errors(self, devs: DeviationSamples) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Errors of ``devs`` alone at the grid (samples, P, N, 1) and at the path-end instants."""
+    def own_errors(self, devs: DeviationSamples) -> ErrorSet:
+        """Errors of ``devs`` alone at the grid (samples, P, N, S), at the path-end instants and,
+        with face slices, at the face ends (samples, P, N, 2) (else None)."""
+        if self.model.grid.n_slices > 1:
+            return self._face_errors(devs)
 
         def fn(s: np.ndarray, index: np.ndarray) -> np.ndarray:
             return devs.errors(self.pair, s, index)
@@ -374,19 +511,36 @@ class ToleranceStudy:
             fn(pts.s_arrive, pts.i_arrive),
             fn(self.events.s_approach, self.events.index_approach),
             fn(self.events.s_recess, self.events.index_recess),
+            None,
         )
 
-    def sample_errors(self, devs: DeviationSamples) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Errors of ``devs`` (case's reliefs included) at the grid and at the path-end instants."""
+    def _face_errors(self, devs: DeviationSamples) -> ErrorSet:
+        """:meth:`own_errors` of a mesh with face slices (profile, pitch and helix deviations)."""
+        pts, b = self.points, devs.n_samples
+        assert pts.z is not None
+        out = []
+        for fs in pts.face:
+            e = devs.face_errors(self.pair, fs.s, fs.index, pts.z, fs.zi)
+            full = np.broadcast_shapes(fs.s.shape, fs.index.shape, fs.zi.shape)
+            out.append(np.broadcast_to(e, (b, *full)).reshape(b, *fs.shape))
+        return (out[0], out[1], out[2], out[3], out[4])
+
+    def sample_errors(self, devs: DeviationSamples) -> ErrorSet:
+        """Errors of ``devs`` (case's reliefs, lead modifications and misalignment included) at
+        the points of :meth:`own_errors`."""
         own = self.own_errors(devs)
-        return tuple(e if b is None else b + e for b, e in zip(self.base_errors, own, strict=True))  # type: ignore[return-value]
+        return tuple(  # type: ignore[return-value]
+            e if b is None or e is None else b + e for b, e in zip(self.base_errors, own, strict=True)
+        )
 
     def _block(self, first: int) -> dict[str, np.ndarray]:
         size = self.block
         devs = self.draw(first, first + size)
-        e_grid, e_arr, e_a, e_r = self.sample_errors(devs)
+        e_grid, e_arr, e_a, e_r, e_end = self.sample_errors(devs)
         force = np.full(size, self.force)
-        return summaries(self.model, self.events, self.bins, force, e_grid, e_arr, e_a, e_r)
+        pts = self.points
+        ends = None if e_end is None or pts.inside_ends is None else (pts.inside_ends, e_end)
+        return summaries(self.model, self.events, self.bins, force, e_grid, e_arr, e_a, e_r, ends=ends)
 
     def evaluate(self, start: int, stop: int) -> dict[str, np.ndarray]:
         """Columns of :data:`SAMPLE_COLUMNS` (SI) and ``sample`` for samples ``start`` .. ``stop - 1``.
@@ -443,7 +597,7 @@ class ToleranceStudy:
                 else repr(getattr(self.deviations, m).modification)
                 for m in ("pinion", "gear")
             }
-        return {
+        out: dict[str, Any] = {
             "pinion": gear(pair.pinion),
             "gear": gear(pair.gear),
             "options": dataclasses.asdict(self.model.options),
@@ -464,6 +618,16 @@ class ToleranceStudy:
                 for m, g in (("pinion", pair.pinion), ("gear", pair.gear))
             },
         }
+        if self.model.grid.n_slices > 1:  # (absent for spur runs, whose manifests stay as they were)
+            dv = self.deviations
+            out["face"] = {
+                "helix_drawn": self.draws_helix,
+                "lead": None
+                if dv is None
+                else {m: repr(getattr(getattr(dv, m), "lead", None)) for m in ("pinion", "gear")},
+                "misalignment_um": 0.0 if dv is None else dv.misalignment * 1e6,
+            }
+        return out
 
 
 def tolerance_study(
@@ -475,12 +639,18 @@ def tolerance_study(
     deviations: PairDeviations | None = None,
     cracks: Sequence[ToothCrack] = (),
     n_face_slices: int | None = None,
+    coupling_length: float = 0.0,
+    helix: bool = True,
 ) -> ToleranceStudy:
     """A :class:`ToleranceStudy` of ``pair`` under ``torque`` [N m] with the settings of ``spec``.
 
     The stiffness model spans ``spec.span`` at ``spec.positions`` per mesh period and is built
-    here, once. ``deviations`` may carry tip and root relief (kept on every sample) but no
-    per-tooth errors (the study draws those).
+    here, once. ``deviations`` may carry tip and root relief, lead modifications and
+    misalignment (kept on every sample) but no per-tooth errors (the study draws those).
+    Helical pairs and lead deviations or misalignment are analysed on ``n_face_slices`` face
+    slices (None: as :func:`gearmesh.analyse` chooses), and then every sample also draws the
+    helix slope and form deviations of each tooth, unless ``helix`` is False. The face slices
+    are solved uncoupled: ``coupling_length`` [m] > 0 is refused.
 
     Examples
     --------
@@ -492,12 +662,15 @@ def tolerance_study(
     ((4,), True)
     """
     tclass = spec.required_class()
-    lead = deviations is not None and deviations.has_lead
-    if face_slices(pair, n_face_slices, lead=lead) != 1:
+    if coupling_length != 0:
         raise InputError(
-            "Monte Carlo tolerance studies are implemented for spur pairs without lead deviations or "
-            "misalignment (one face slice per tooth pair); helical pairs are not supported yet"
+            f"coupling_length_mm = {coupling_length * 1e3:g}: a tolerance study solves the face slices "
+            "uncoupled; give coupling_length_mm = 0"
         )
+    if not isinstance(helix, bool):
+        raise InputError(f"helix = {helix!r} must be true or false")
+    lead = deviations is not None and deviations.has_lead
+    n_face_slices = face_slices(pair, n_face_slices, lead=lead)
     _no_errors(deviations)
     n_periods = span_periods(pair, spec.span)
     check_size(spec.positions, n_periods)
@@ -515,6 +688,7 @@ def tolerance_study(
         sidebands=spec.sidebands,
         span=spec.span,
         deviations=deviations,
+        helix=helix,
     )
 
 
@@ -538,6 +712,11 @@ class RobustEvaluator:
     def __post_init__(self) -> None:
         _MC.ROBUST_SAMPLES.check(self.n_samples, "samples")
         _MC.PERCENTILE.check(self.percentile, "percentile")
+        if self.study.model.grid.n_slices > 1:
+            raise InputError(
+                f"robust relief design is implemented for spur pairs on one face slice; this mesh has "
+                f"{self.study.model.grid.n_slices} face slices (a helical pair, lead modifications or misalignment)"
+            )
         p, n, _ = self.study.model.spring_stiffness.shape
         need = self.n_samples * p * n * 8
         if need > ROBUST_SAMPLE_LIMIT:
@@ -545,8 +724,9 @@ class RobustEvaluator:
                 f"samples = {self.n_samples} over {p:,} positions need {need / 2**30:.2g} GiB of sample errors; "
                 f"the limit is {ROBUST_SAMPLE_LIMIT / 2**30:g} GiB (give fewer samples or positions)"
             )
-        e = self.study.own_errors(self.study.draw(0, self.n_samples))
+        e = self.study.own_errors(self.study.draw(0, self.n_samples))[:4]
         for a in e:
+            assert a is not None
             a.setflags(write=False)
         object.__setattr__(self, "sample_errors", e)
 
@@ -624,7 +804,7 @@ class RobustEvaluator:
             sl = slice(lo, min(d, lo + chunk))
             dc = sl.stop - lo
             rels = []
-            for s, base in zip(where, st.base_errors, strict=True):
+            for s, base in zip(where, st.base_errors[:4], strict=True):
                 rel = self._relief(s, cn_p[sl], ln_p[sl], cn_g[sl], ln_g[sl])
                 rels.append(rel if base is None else rel + base)
             for s0 in range(0, ns, s_chunk):
