@@ -256,6 +256,14 @@ def test_coupled_slices_and_robust_design_are_refused():
     assert "\n" not in str(exc.value)
 
 
+def test_cli_optimize_robust_refuses_helical_pairs_at_once(capsys):
+    code, out, err = run_cli(
+        ["optimize", HELICAL, "--robust", "--tolerance-class", "6", "--samples", "4"], capsys
+    )
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and "robust relief design is implemented for spur pairs" in err
+
+
 def test_cli_helical_run(tmp_path, capsys):
     pytest.importorskip("distributed")
     pq = pytest.importorskip("pyarrow.parquet")

@@ -152,6 +152,7 @@ def run(args: argparse.Namespace) -> int:
         deviations=case.deviations,
         cracks=case.cracks,
         n_face_slices=case.analysis.n_face_slices,
+        coupling_length=case.analysis.coupling_length,
     )
     with contextlib.ExitStack() as stack:
         directory = args.output or stack.enter_context(tempfile.TemporaryDirectory(prefix="gearmesh-mc-"))

@@ -695,6 +695,12 @@ def tolerance_study(
 # --- robust design ----------------------------------------------------------------------------------
 
 
+_ROBUST_SPUR_ONLY = (
+    "robust relief design is implemented for spur pairs on one face slice; this mesh has {n} face slices "
+    "(a helical pair, lead modifications or misalignment)"
+)
+
+
 @dataclass(frozen=True, kw_only=True, eq=False, repr=False)
 class RobustEvaluator:
     """Relief designs under one fixed set of samples (samples ``0 .. n_samples - 1`` of ``study``).
@@ -713,10 +719,7 @@ class RobustEvaluator:
         _MC.ROBUST_SAMPLES.check(self.n_samples, "samples")
         _MC.PERCENTILE.check(self.percentile, "percentile")
         if self.study.model.grid.n_slices > 1:
-            raise InputError(
-                f"robust relief design is implemented for spur pairs on one face slice; this mesh has "
-                f"{self.study.model.grid.n_slices} face slices (a helical pair, lead modifications or misalignment)"
-            )
+            raise InputError(_ROBUST_SPUR_ONLY.format(n=self.study.model.grid.n_slices))
         p, n, _ = self.study.model.spring_stiffness.shape
         need = self.n_samples * p * n * 8
         if need > ROBUST_SAMPLE_LIMIT:
@@ -833,6 +836,9 @@ def robust_evaluator(
     cracks: Sequence[ToothCrack] = (),
 ) -> RobustEvaluator:
     """A :class:`RobustEvaluator` of ``spec.robust_samples`` samples (``base``: root relief only, no tip relief)."""
+    n_slices = face_slices(pair, None, lead=base is not None and base.has_lead)
+    if n_slices > 1:  # refused before the stiffness model is built (RobustEvaluator refuses it too)
+        raise InputError(_ROBUST_SPUR_ONLY.format(n=n_slices))
     study = tolerance_study(pair, torque, spec, options, deviations=base, cracks=cracks)
     return RobustEvaluator(study=study, n_samples=spec.robust_samples, percentile=spec.percentile)
 
