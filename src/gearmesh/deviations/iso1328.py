@@ -364,6 +364,62 @@ class DeviationSamples:
             e = e + self.lead_table(pair, "gear", z)[:, tg - 1, zi]
         return e
 
+    def folded_face_errors(
+        self,
+        pair: GearPair,
+        s: np.ndarray,
+        pair_index: np.ndarray,
+        z: np.ndarray,
+        z_index: np.ndarray,
+    ) -> np.ndarray:
+        """:meth:`face_errors` of points that repeat every mesh period: shape (samples, K, R, N, S).
+
+        ``s`` (1, R, N, S') holds the positions of one period (S' = S, or 1 when the slices of a
+        pair share their position), ``pair_index`` (K, R or 1, N, 1) the pairs of every period and
+        ``z_index`` (S,) the slices. The position and profile terms of both members are seven
+        coefficients per sample and tooth pair (the constant, and u, sin a, cos a of each member)
+        against their basis at the positions of one period: one matrix product per (r, n) over
+        the samples and periods, instead of a pass over every spring per term. Equal to
+        :meth:`face_errors` to rounding.
+        """
+        s = np.asarray(s, dtype=float)
+        idx = np.asarray(pair_index)
+        b = self.n_samples
+        k, r1, n, _ = idx.shape
+        r, s1 = s.shape[1], s.shape[3]
+        tp, tg = (t[..., 0] - 1 for t in tooth_numbers(pair, idx))  # (K, R', N)
+        cp, cg = self._coefficients("pinion", tp), self._coefficients("gear", tg)
+        c = np.stack([cp[0] + cg[0], cp[1], cp[2], cp[3], cg[1], cg[2], cg[3]], axis=-1)  # (B, K, R', N, 7)
+        phi = [np.ones(s.shape[1:])]
+        for member, xi in (("pinion", s[0]), ("gear", pair.line_of_action_length - s[0])):
+            rl = _rolls(pair, member)  # type: ignore[arg-type]
+            u = (xi - rl.sap) / (rl.eap - rl.sap)
+            a = 2 * math.pi * self.form_waves * u
+            phi += [u, np.sin(a), np.cos(a)]
+        basis = np.stack(phi, axis=-2)  # (R, N, 7, S')
+        ct = np.moveaxis(c.reshape(b * k, r1, n, 7), 0, 2)  # (R', N, B K, 7)
+        e = np.moveaxis(ct @ basis, 2, 0).reshape(b, k, r, n, s1)  # (B, K, R, N, S')
+        if self.has_helix:
+            zi = np.asarray(z_index)
+            lead = self.lead_table(pair, "pinion", z)[:, tp[..., None], zi]
+            lead = lead + self.lead_table(pair, "gear", z)[:, tg[..., None], zi]  # (B, K, R', N, S)
+            return e + lead
+        return e
+
+    def _coefficients(self, member: str, tooth: np.ndarray) -> list[np.ndarray]:
+        """Position, profile slope and the two form-sine coefficients of the teeth ``tooth``."""
+        d = self.pinion if member == "pinion" else self.gear
+        half = 0.5 * d["profile_form"]
+        return [
+            x[:, tooth]
+            for x in (
+                d["position"],
+                d["profile_slope"],
+                half * np.cos(d["form_phase"]),
+                half * np.sin(d["form_phase"]),
+            )
+        ]
+
     def lead_table(self, pair: GearPair, member: str, z: np.ndarray) -> np.ndarray:
         """Helix slope and form deviation [m] of every sample and tooth of ``member`` at distances
         ``z`` [m] from face A: shape (samples, teeth, len(z)); the formula of

@@ -520,7 +520,9 @@ class ToleranceStudy:
         assert pts.z is not None
         out = []
         for fs in pts.face:
-            e = devs.face_errors(self.pair, fs.s, fs.index, pts.z, fs.zi)
+            folded = fs.s.ndim == 4 and fs.s.shape[0] == 1
+            errors = devs.folded_face_errors if folded else devs.face_errors
+            e = errors(self.pair, fs.s, fs.index, pts.z, fs.zi)
             full = np.broadcast_shapes(fs.s.shape, fs.index.shape, fs.zi.shape)
             out.append(np.broadcast_to(e, (b, *full)).reshape(b, *fs.shape))
         return (out[0], out[1], out[2], out[3], out[4])
