@@ -299,3 +299,8 @@ def test_cli_helical_run(tmp_path, capsys):
     q = record["quantities"]["lste_ptp_um"]
     assert q["n"] == 8 and q["nominal"] < q["min"]
     assert (out_dir / "summary.csv").exists()
+    from gearmesh.io.export_montecarlo import summary_text
+
+    head = summary_text(record).splitlines()[:2]
+    assert head[0].endswith("17 mesh periods x 16 positions x 30 face slices")
+    assert " samples/s (" in head[1] and " 0 samples/s" not in head[1]  # below 10 a second: two digits

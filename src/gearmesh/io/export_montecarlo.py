@@ -305,14 +305,20 @@ def summary_text(record: Mapping[str, Any]) -> str:
     lines = [
         f"Monte Carlo: {record['n_samples']:,} samples, ISO 1328-1 class {record['inputs']['tolerance_class']}, "
         f"seed {record['inputs']['seed']}, {record['inputs']['distribution']}, "
-        f"{record['inputs']['n_periods']} mesh periods x {record['inputs']['positions']} positions",
+        f"{record['inputs']['n_periods']} mesh periods x {record['inputs']['positions']} positions"
+        + (f" x {slices} face slices" if (slices := record["inputs"].get("n_face_slices", 1)) > 1 else ""),
     ]
     run = record.get("run")
     if run:
+
+        def rate(x: float) -> str:  # a helical pair runs below one sample a second
+            return f"{x:.0f}" if x >= 10 else f"{x:.2g}"
+
         lines.append(
             f"run: {run['computed_samples']:,} samples computed ({run['resumed_chunks']} chunks resumed) in "
             f"{run['wall_time_s']:.1f} s on {run['worker_threads']} worker thread(s), "
-            f"{run['samples_per_second']:.0f} samples/s ({run['samples_per_cpu_second']:.0f} per CPU second of the tasks)"
+            f"{rate(run['samples_per_second'])} samples/s ({rate(run['samples_per_cpu_second'])} per CPU second "
+            "of the tasks)"
         )
     cols = ("nominal", "mean", "p5", "p50", "p95", "max")
     head = ["quantity", *cols]
