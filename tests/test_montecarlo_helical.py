@@ -80,18 +80,20 @@ def test_helix_draws_come_after_and_leave_the_profile_and_pitch_draws_alone():
         assert np.array_equal(c.gear[k][0], b.gear[k][7])
 
 
-def test_helix_draws_stay_within_the_class_and_fill_it():
-    devs = sample_deviations(PAIR, 7, 1, 0, 300, helix=True)
+@pytest.mark.parametrize("distribution", ["uniform", "normal"])
+def test_helix_draws_stay_within_the_class_and_fill_it(distribution):
+    devs = sample_deviations(PAIR, 7, 1, 0, 300, distribution, helix=True)
     for g, d in ((PAIR.pinion, devs.pinion), (PAIR.gear, devs.gear)):
         tol = iso1328_tolerances(g, 7)
         assert tol["helix_slope"] > 0 and tol["helix_form"] > 0
         assert np.all(np.abs(d["helix_slope"]) <= tol["helix_slope"])
-        assert np.abs(d["helix_slope"]).max() > 0.9 * tol["helix_slope"]
+        assert np.abs(d["helix_slope"]).max() > 0.8 * tol["helix_slope"]
         assert np.all((d["helix_form"] >= 0) & (d["helix_form"] <= tol["helix_form"]))
-        assert d["helix_form"].max() > 0.9 * tol["helix_form"]
+        assert d["helix_form"].max() > 0.8 * tol["helix_form"]
         assert np.all((d["helix_form_phase"] >= 0) & (d["helix_form_phase"] < 2 * np.pi))
-        # uniform on [-T, T]: the standard deviation is T / sqrt(3)
-        assert np.std(d["helix_slope"]) == pytest.approx(tol["helix_slope"] / np.sqrt(3), rel=0.05)
+        # uniform on [-T, T]: sigma = T / sqrt(3); normal: T = 3 sigma (truncation removes 0.3 %)
+        sigma = tol["helix_slope"] / (np.sqrt(3) if distribution == "uniform" else 3.0)
+        assert np.std(d["helix_slope"]) == pytest.approx(sigma, rel=0.07)
 
 
 def test_helix_model_is_the_one_of_random_deviations():
@@ -232,6 +234,25 @@ def test_helix_deviations_change_the_results(study):
     assert np.mean(a["mesh_stiffness_min"] < b["mesh_stiffness_min"]) > 0.75
     assert np.std(a["lste_h1"]) > 1.1 * np.std(b["lste_h1"])
     assert np.all(a["lste_ptp"] != b["lste_ptp"])
+
+
+@pytest.mark.slow  # a cluster of two workers takes a few seconds to start
+def test_two_workers_give_the_in_process_result(study):
+    """The study pickled to worker processes (with its cached path-end springs) gives bitwise
+    the samples of one in-process range."""
+    pytest.importorskip("distributed")
+    from gearmesh.studies.distributed import run_study
+
+    got = {}
+
+    def sink(index, start, stop, cols):
+        got[index] = cols
+
+    run_study(study, 128, sink, chunk_size=64, workers=2, progress=False)
+    reference = study.evaluate(0, 128)
+    for key in (*SAMPLE_COLUMNS, "sample"):
+        cols = np.concatenate([got[i][key] for i in sorted(got)])
+        assert cols.tobytes() == reference[key].tobytes(), key
 
 
 # --- inputs -------------------------------------------------------------------------------------------
