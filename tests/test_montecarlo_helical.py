@@ -267,11 +267,17 @@ def test_case_helix_errors_are_refused_but_lead_modifications_kept():
     assert st.inputs()["face"]["misalignment_um"] == pytest.approx(8.0)
 
 
-def test_coupled_slices_and_robust_design_are_refused():
+def test_coupled_slices_lead_on_one_slice_and_robust_design_are_refused():
     with pytest.raises(
         InputError, match="coupling_length_mm = 2: a tolerance study solves the face slices uncoupled"
     ):
         _study(coupling_length=2e-3)
+    spur = preset("chen-shao-2013-model-1").pair
+    tilted = PairDeviations(mesh_misalignment=5e-6)
+    with pytest.raises(
+        InputError, match="face_slices = 1: the case's lead modifications or misalignment need"
+    ):
+        tolerance_study(spur, 150.0, MonteCarloSpec(tolerance_class=6), deviations=tilted, n_face_slices=1)
     with pytest.raises(InputError, match="robust relief design is implemented for spur pairs") as exc:
         RobustEvaluator(study=_study(), n_samples=4)
     assert "\n" not in str(exc.value)

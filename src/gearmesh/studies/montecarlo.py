@@ -378,8 +378,9 @@ class _Points:
 class ToleranceStudy:
     """One gear pair, load and tolerance class; evaluates any range of samples (:meth:`evaluate`).
 
-    Build with :func:`tolerance_study`. The object is small and picklable: a distributed run
-    sends it to every worker once. With face slices (helical pairs, lead modifications or
+    Build with :func:`tolerance_study`. The object is picklable: a distributed run sends it to
+    every worker once (0.2 MB for spur Model I; a helical pair's carries its stiffness model of
+    every face slice, 0.63 GB for the ISO/TR 6336-30 example at the default settings). With face slices (helical pairs, lead modifications or
     misalignment) and ``helix`` (the default), each sample also draws the helix slope and form
     deviations of every tooth (:func:`~gearmesh.deviations.iso1328.sample_deviations`).
     """
@@ -673,6 +674,11 @@ def tolerance_study(
         raise InputError(f"helix = {helix!r} must be true or false")
     lead = deviations is not None and deviations.has_lead
     n_face_slices = face_slices(pair, n_face_slices, lead=lead)
+    if lead and n_face_slices == 1:
+        raise InputError(
+            "face_slices = 1: the case's lead modifications or misalignment need face slices in a tolerance "
+            "study (leave face_slices out for the default)"
+        )
     _no_errors(deviations)
     n_periods = span_periods(pair, spec.span)
     check_size(spec.positions, n_periods)
