@@ -41,3 +41,15 @@ def run_cli(argv, capsys):
     code = main(list(argv))
     out, err = capsys.readouterr()
     return code, out, err
+
+
+BENCHMARKS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "benchmarks")
+
+
+def pytest_collection_modifyitems(config, items):
+    """The benchmarks are also ``slow``: the fast tier (``pytest -m "not slow"``, whose ``-m``
+    replaces the ``-m 'not benchmark'`` of the configured options) leaves them out, as the full
+    run does."""
+    for item in items:
+        if os.path.abspath(str(item.fspath)).startswith(BENCHMARKS + os.sep):
+            item.add_marker(pytest.mark.slow)

@@ -73,6 +73,7 @@ def test_tutorial_has_the_commands_it_explains():
 
 
 @pytest.mark.parametrize("command", FAST, ids=[" ".join(c.split()[1:3]) for c in FAST])
+@pytest.mark.slow
 def test_tutorial_commands_run_as_written(command, capsys, tmp_path, monkeypatch):
     """Each command in the order of the page, in one directory (example-config writes pair.toml)."""
     monkeypatch.chdir(tmp_path)

@@ -62,6 +62,7 @@ def test_dynamic_excitation(tmp_path, monkeypatch):
     assert ns["once_per_rev"].min() > 0.1 and len(ns["span"].axes) == 3
 
 
+@pytest.mark.slow
 def test_relief_study(tmp_path, monkeypatch):
     ns = run_example("relief_study.py", tmp_path, monkeypatch)
     for name in ("rp_map.png", "harris.png", "sweep.png", "tradeoff.png"):

@@ -186,6 +186,7 @@ ADDENDA = [0.8, 1.0, 1.3, 1.6]
 SHIFTS = [-0.5, 0.0, 0.4, 0.8]
 
 
+@pytest.mark.slow
 def test_grid_of_extreme_gears_runs_finite_and_continuous():
     accepted, refused, failures = [], [], []
     small_teeth_accepted = 0
@@ -247,6 +248,7 @@ def test_positive_shift_rescues_small_pinion():
     x2=st.floats(-0.5, 0.8),
     alpha=st.sampled_from([14.5, 15.0, 20.0, 25.0]),
 )
+@pytest.mark.slow
 def test_random_extreme_gears(z1, z2, ha, x1, x2, alpha):
     try:
         pair = make_pair(z1, z2, ha, x1, x2, alpha)
@@ -417,6 +419,7 @@ def test_positions_converge(name, n):
     assert ref.mesh_stiffness.max() >= res.mesh_stiffness.max() * (1 - 1e-9)
 
 
+@pytest.mark.slow
 def test_one_million_positions():
     pair = preset(M1).pair
     res = solve(pair, 1_000_000, 150.0)

@@ -36,6 +36,7 @@ def test_validate_without_fe_needs_no_extra(capsys):
 
 
 @needs_fe
+@pytest.mark.slow
 def test_validate_with_fe_writes_every_file(tmp_path, capsys):
     out_dir = tmp_path / "val"
     code, _, err = run_cli(["validate", M1, "--fe", "--output", str(out_dir), "--quiet"], capsys)

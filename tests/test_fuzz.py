@@ -594,6 +594,7 @@ def _write_case(tmp: Path, data: bytes) -> Path:
 
 @FUZZ
 @given(case=toml_files())
+@pytest.mark.slow
 def test_fuzz_toml_mesh(case):
     doc, data = case
     note(data.decode("utf-8", "replace"))
@@ -614,6 +615,7 @@ def test_fuzz_toml_mesh(case):
 
 @FUZZ
 @given(case=toml_files())
+@pytest.mark.slow
 def test_fuzz_toml_info(case):
     _, data = case
     note(data.decode("utf-8", "replace"))
@@ -699,6 +701,7 @@ def numeric_documents(draw) -> dict[str, Any]:
 
 @FUZZ
 @given(doc=numeric_documents(), table=profile_tables())
+@pytest.mark.slow
 def test_fuzz_toml_numbers(doc, table):
     """Edited numbers in a well-formed file (and an edited profile table): mesh and info."""
     text = dump_toml(doc)

@@ -135,6 +135,7 @@ def _simulated_profile(g: Gear, radii: np.ndarray) -> np.ndarray:
 @pytest.mark.parametrize(
     ("shift", "helix_deg"), [(0.0, 0.0), (0.4, 0.0), (0.0, 15.8), (0.3, 30.0), (-0.2, 40.0)]
 )
+@pytest.mark.slow
 def test_generated_fillet_matches_cutting_simulation(shift, helix_deg):
     """Spur and helical (transverse section) fillets against a brute-force cutting simulation."""
     g = gear(n_teeth=30, profile_shift_coefficient=shift, helix_angle=math.radians(helix_deg))

@@ -101,6 +101,7 @@ def random_errors(model: MeshModel, torque: float, seed: int, scale: float) -> n
 
 @SETTINGS
 @given(pair=gear_pairs(), torque=torques)
+@pytest.mark.slow
 def test_no_errors_closed_forms(pair, torque):
     res = quiet_build(pair).solve(torque)
     k = res.pair_stiffness
@@ -128,6 +129,7 @@ def test_no_errors_closed_forms(pair, torque):
 
 @SETTINGS
 @given(pair=gear_pairs(), torque=torques)
+@pytest.mark.slow
 def test_contact_ratio_and_pairs_in_contact(pair, torque):
     path = pair.path
     eps = pair.contact_ratio
@@ -152,6 +154,7 @@ def test_contact_ratio_and_pairs_in_contact(pair, torque):
 
 @SETTINGS
 @given(pair=gear_pairs(), torque=torques, seed=seeds, scale=st.floats(0.0, 3.0))
+@pytest.mark.slow
 def test_errors_closed_forms(pair, torque, seed, scale):
     model = quiet_build(pair)
     e = random_errors(model, torque, seed, scale)
@@ -182,6 +185,7 @@ def test_errors_closed_forms(pair, torque, seed, scale):
 
 @SETTINGS
 @given(pair=gear_pairs(), torque=torques, seed=seeds, scale=st.floats(0.0, 3.0))
+@pytest.mark.slow
 def test_errors_complementarity_and_bounds(pair, torque, seed, scale):
     model = quiet_build(pair)
     e = random_errors(model, torque, seed, scale)
@@ -215,6 +219,7 @@ def test_errors_complementarity_and_bounds(pair, torque, seed, scale):
 @given(
     pair=gear_pairs(), torque=torques, seed=seeds, scale=st.floats(0.0, 3.0), offset=st.floats(-50e-6, 50e-6)
 )
+@pytest.mark.slow
 def test_only_error_differences_matter(pair, torque, seed, scale, offset):
     model = quiet_build(pair, 16)
     e = random_errors(model, torque, seed, scale)
@@ -258,6 +263,7 @@ def _bisect_approach(k: np.ndarray, e: np.ndarray, f: float) -> float:
 
 @SETTINGS
 @given(problem=load_sharing_problems())
+@pytest.mark.slow
 def test_solve_load_sharing_against_bisection(problem):
     k, e, f = problem
     ls = solve_load_sharing(k, e, f)
@@ -279,6 +285,7 @@ def test_solve_load_sharing_against_bisection(problem):
 
 @SETTINGS
 @given(pair=gear_pairs(), torque=torques, seed=seeds, scale=st.floats(0.0, 2.0))
+@pytest.mark.slow
 def test_periodic_over_mesh_period(pair, torque, seed, scale):
     n = 32
     model = quiet_build(pair, n, n_periods=2)
@@ -331,6 +338,7 @@ def test_identical_members_symmetric_pair_stiffness(pair, u):
     seed=seeds,
     scale=st.floats(0.0, 3.0),
 )
+@pytest.mark.slow
 def test_load_dependence(pair, torque, factor, seed, scale):
     model = quiet_build(pair, 32)
     low, high = model.solve(torque), model.solve(torque * factor)

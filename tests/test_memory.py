@@ -93,6 +93,7 @@ def test_stdout_stream_equals_the_file(tmp_path, capsys, small_chunks):
 
 
 @pytest.mark.parametrize("fmt", ["csv", "json", "table"])
+@pytest.mark.slow
 def test_chunk_boundaries_are_invisible(tmp_path, monkeypatch, fmt):
     argv = ["sweep", M1, "--set", "cn=0:1.8:13", "--set", "ln=0:1.4:11", "--positions", "20", "--format", fmt, "--quiet"]
     texts = []
@@ -340,6 +341,7 @@ def test_sigint_while_streaming_leaves_no_output(tmp_path):
 # --- the measured model ---------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_peak_memory_does_not_grow_with_the_designs():
     """Peak resident memory of two sweeps of 2 x 10^4 and 10^5 designs (chunks of 1024): the second
     may not take more than 40 bytes per extra design (the old code took 700-1400), and each stays

@@ -239,6 +239,7 @@ def test_robust_chunks_do_not_change_results(robust, monkeypatch):
 
 
 @pytest.mark.parametrize("objective", ["harmonic", "peak_to_peak"])
+@pytest.mark.slow
 def test_robust_optimum_no_worse_than_nominal_under_the_same_samples(robust, objective):
     ev = ReliefEvaluator(model=robust.model)
     kw = dict(objective=objective, harmonic=1, grid=9, avoid_corner_contact=False)

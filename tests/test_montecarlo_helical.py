@@ -291,6 +291,7 @@ def test_cli_optimize_robust_refuses_helical_pairs_at_once(capsys):
     assert err.count("\n") == 1 and "robust relief design is implemented for spur pairs" in err
 
 
+@pytest.mark.slow
 def test_cli_helical_run(tmp_path, capsys):
     pytest.importorskip("distributed")
     pq = pytest.importorskip("pyarrow.parquet")

@@ -126,6 +126,7 @@ def test_ideal_teeth_share_by_stiffness():
 FAST_CASES = ["mesh_cycle_cold", "mesh_cycle_warm", "mesh_cycle_build_warm", "cracked_revolution", "reference_per_position"]
 
 
+@pytest.mark.slow
 def test_benchmark_harness_smoke():
     """The harness on its fast cases; the study cases (maps, sweep, reproduction) are registered too."""
     assert set(CASES) >= {*FAST_CASES, "rp_map_model1", "rp_map_model2", "harris_map", "sweep_designs", "reproduce_chen_shao_2013"}

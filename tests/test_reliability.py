@@ -397,6 +397,7 @@ sys.exit(ep.load()())
         ("gearmesh.geometry.gear", "convert"),
     ],
 )
+@pytest.mark.slow
 def test_10_interrupt_while_importing(tmp_path, module, how):
     """An interrupt inside any import, of the package or of NumPy, as the console script runs:
     exit 130, one line, no traceback, the old output kept."""
@@ -411,6 +412,7 @@ def test_10_interrupt_while_importing(tmp_path, module, how):
     assert old.read_text() == "old"
 
 
+@pytest.mark.slow
 def test_10_interrupt_while_computing(tmp_path):
     """A real Ctrl-C once the command runs (after Python's own start-up): one line, exit 130."""
     old = tmp_path / "out.csv"

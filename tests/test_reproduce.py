@@ -53,6 +53,7 @@ def with_designs(fig, model, designs):
 # --- files ---------------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_reproduction_writes_every_file(reproduction):
     out, r = reproduction
     expected = {f"fig{i}.{ext}" for i in (3, 4, 5, 6, 7, 9) for ext in ("png", "csv")} | {

@@ -76,19 +76,20 @@ def _tridiagonal(lower: np.ndarray, diag: np.ndarray, upper: np.ndarray, b: np.n
     column n-2, as the not-a-knot conditions give; both stay within the band.
     """
     n = len(diag)
-    c = np.empty(n)
-    d = np.empty(n)
-    c[0] = upper[0] / diag[0]
-    d[0] = b[0] / diag[0]
+    lo, di, up, rhs = lower.tolist(), diag.tolist(), upper.tolist(), b.tolist()  # Python floats: the
+    c = [0.0] * n  # loops below run on them several times faster than on NumPy scalars
+    d = [0.0] * n
+    c[0] = up[0] / di[0]
+    d[0] = rhs[0] / di[0]
     for i in range(1, n):
-        m = diag[i] - lower[i] * c[i - 1]
-        c[i] = upper[i] / m if i < n - 1 else 0.0
-        d[i] = (b[i] - lower[i] * d[i - 1]) / m
-    out = np.empty(n)
+        m = di[i] - lo[i] * c[i - 1]
+        c[i] = up[i] / m if i < n - 1 else 0.0
+        d[i] = (rhs[i] - lo[i] * d[i - 1]) / m
+    out = [0.0] * n
     out[-1] = d[-1]
     for i in range(n - 2, -1, -1):
         out[i] = d[i] - c[i] * out[i + 1]
-    return out
+    return np.array(out)
 
 
 def max_root_radius_coefficient(dedendum: float, shift: float, pressure_angle: float) -> float:
