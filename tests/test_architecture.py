@@ -168,14 +168,15 @@ def test_fillet_spline_equals_scipys():
 
 
 def test_startup_imports_only_what_a_command_uses():
-    """--help imports neither numpy nor matplotlib; info and mesh without --plot no matplotlib, no scipy."""
+    """--help imports neither numpy nor matplotlib; info and mesh without --plot no matplotlib, no scipy,
+    and mesh none of the studies (its memory estimate lives in gearmesh.mesh.memory)."""
     code = (
         "import sys, io, contextlib\n"
         "from gearmesh.cli import main\n"
         "argv = sys.argv[1:]\n"
         "with contextlib.redirect_stdout(io.StringIO()):\n"
         "    rc = main(argv)\n"
-        "mods = sorted(m for m in ('numpy', 'matplotlib', 'scipy') if m in sys.modules)\n"
+        "mods = sorted(m for m in ('numpy', 'matplotlib', 'scipy', 'gearmesh.studies') if m in sys.modules)\n"
         "print(rc, ','.join(mods))\n"
     )
 
@@ -186,6 +187,6 @@ def test_startup_imports_only_what_a_command_uses():
 
     assert imported("--help") == ("0", set())
     rc, mods = imported("mesh", "chen-shao-2013-model-1", "--format", "json", "--positions", "40")
-    assert rc == "0" and "matplotlib" not in mods and "scipy" not in mods, mods
+    assert rc == "0" and not mods & {"matplotlib", "scipy", "gearmesh.studies"}, mods
     rc, mods = imported("info", "chen-shao-2013-model-1")
     assert rc == "0" and "matplotlib" not in mods, mods

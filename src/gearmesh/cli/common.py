@@ -223,7 +223,7 @@ def add_memory_budget(p: argparse.ArgumentParser) -> None:
 
 def memory_budget(args: argparse.Namespace) -> int:
     """The memory budget [bytes] of a command: ``--memory-budget-GiB`` or the default."""
-    from ..studies.memory import memory_budget as budget
+    from ..mesh.memory import memory_budget as budget
 
     return budget(field_value(schema.limits.MEMORY_BUDGET, args.memory_budget))
 
