@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import signal
 import warnings
 
 os.environ.setdefault("MPLBACKEND", "Agg")
@@ -53,3 +54,10 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if os.path.abspath(str(item.fspath)).startswith(BENCHMARKS + os.sep):
             item.add_marker(pytest.mark.slow)
+
+
+def default_sigint() -> None:
+    """``preexec_fn`` of a child that must see Ctrl-C: SIGINT back to its default, so that Python
+    turns it into KeyboardInterrupt even when the parent ignores it (a shell's background job, such
+    as a CI run under nohup, inherits an ignored SIGINT)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)

@@ -32,6 +32,7 @@ from pathlib import Path
 import pytest
 
 import gearmesh.io.files as files
+from conftest import default_sigint
 from gearmesh.cli import main
 
 M1 = "chen-shao-2013-model-1"
@@ -41,12 +42,6 @@ OLD = "old content, must survive\n"
 
 def parts(directory: Path, name: str) -> list[Path]:
     return sorted(directory.glob(f".{name}.*.part"))
-
-
-def _default_sigint() -> None:
-    """In the child: SIGINT back to its default, so that Python turns it into KeyboardInterrupt even
-    when the parent ignores it (pytest run in the background by a shell inherits an ignored SIGINT)."""
-    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def start_long_write(out: Path, positions: str = LONG_POSITIONS) -> subprocess.Popen:
@@ -64,7 +59,7 @@ def start_long_write(out: Path, positions: str = LONG_POSITIONS) -> subprocess.P
         str(out),
     ]
     return subprocess.Popen(
-        cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=_default_sigint
+        cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint
     )
 
 

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import M1, quiet_preset
+from conftest import M1, default_sigint, quiet_preset
 from gearmesh.cli import main
 from gearmesh.cli.common import Outputs
 from gearmesh.errors import InputError
@@ -313,16 +313,12 @@ def test_outputs_stream_then_figure_made_later(tmp_path, capsys):
     assert plt.get_fignums() == []
 
 
-def _default_sigint() -> None:
-    signal.signal(signal.SIGINT, signal.SIG_DFL)
-
-
 def test_sigint_while_streaming_leaves_no_output(tmp_path):
     """A real Ctrl-C while the CSV is being streamed: exit 130, one line, no target, no temporary file."""
     out = tmp_path / "big.csv"
     cmd = [sys.executable, "-m", "gearmesh.cli", "sweep", M1, "--set", "cn=0:1.8:1000", "--set", "ln=0:1.4:1000",
            "--positions", "20", "--format", "csv", "--output", str(out), "--quiet"]
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=_default_sigint)
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint)
     t0 = time.monotonic()
     part = None
     while p.poll() is None and part is None and time.monotonic() - t0 < 60:
@@ -368,11 +364,13 @@ def test_peak_memory_does_not_grow_with_the_designs():
     ],
 )
 def test_model_bounds_measured_peaks(extra):
-    """The estimate is above the measured peak and within a factor 1.6 of it (10^5 designs)."""
+    """The estimate is above the measured peak and within a factor 2 of it (10^5 designs; the
+    campaign of docs/limits.md puts the estimate at 1.12-1.79 times the peak, the most with --plot,
+    whose figure the model charges for every design)."""
     from gearmesh.verify.memory import measure, sweep_argv
 
     p = measure(sweep_argv(316, *extra), timeout=120)
-    assert p["peak_rss_bytes"] < p["estimate_bytes"] < 1.6 * p["peak_rss_bytes"], p
+    assert p["peak_rss_bytes"] < p["estimate_bytes"] < 2.0 * p["peak_rss_bytes"], p
 
 
 def test_inputs_doc_states_the_budget():

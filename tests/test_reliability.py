@@ -23,6 +23,7 @@ from pathlib import Path
 
 import pytest
 
+from conftest import default_sigint
 from gearmesh.cli import main
 
 M1 = "chen-shao-2013-model-1"
@@ -404,7 +405,11 @@ def test_10_interrupt_while_importing(tmp_path, module, how):
     old = tmp_path / "out.json"
     old.write_text("old")
     p = subprocess.run(
-        [sys.executable, "-c", _INJECT, module, how, str(old)], capture_output=True, text=True, timeout=120
+        [sys.executable, "-c", _INJECT, module, how, str(old)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        preexec_fn=default_sigint,
     )
     assert p.returncode in (130, -signal.SIGINT), p.stderr
     assert "Traceback" not in p.stderr, p.stderr
@@ -424,6 +429,7 @@ def test_10_interrupt_while_computing(tmp_path):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=default_sigint,
     )
     import time
 
