@@ -154,3 +154,24 @@ def test_benchmark_harness_smoke():
     for name in result["cases"]:
         assert name in text
     assert "speedup_vs_reference" in text and ("PASS" in text or "FAIL" in text)
+
+
+def test_benchmark_case_without_its_extra_is_skipped_saying_which(monkeypatch):
+    """A case whose modules are not installed is not run; the result and the report name the extra."""
+    from gearmesh.verify.bench import BenchCase
+
+    ran = []
+    case = BenchCase(
+        name="needs_nothing_installed",
+        description="a case needing a module that does not exist",
+        setup=lambda p: {},
+        run=lambda state: ran.append(1),
+        requires=(("gearmesh_no_such_module", "dask"),),
+    )
+    monkeypatch.setitem(CASES, case.name, case)
+    result = run_benchmarks([case.name], quick=True, repeats=1)
+    assert ran == [] and result["cases"] == {}
+    why = result["skipped"][case.name]
+    assert "gearmesh_no_such_module" in why and "gearmesh[dask]" in why
+    assert f"{case.name}: skipped, {why}" in format_report(result)
+    assert CASES["montecarlo_local_2workers"].requires == (("distributed", "dask"),)

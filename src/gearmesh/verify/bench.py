@@ -106,6 +106,9 @@ class BenchCase:
         Whether one untimed run comes first (pointless for a case that starts a new process).
     metrics : callable(result) -> mapping, optional
         Further figures of the last run's result (peak memory...), added to the case's report.
+    requires : tuple of (module, extra), optional
+        Modules the case needs and the extra that installs them; without them the case is skipped
+        and the report says which extra it needs.
     """
 
     name: str
@@ -118,6 +121,16 @@ class BenchCase:
     max_repeats: int | None = None
     warmup: bool = True
     metrics: Callable[[Any], Mapping[str, float]] | None = None
+    requires: tuple[tuple[str, str], ...] = ()
+
+    def missing(self) -> str:
+        """Why the case cannot run here ("" if it can): the extra whose modules are not installed."""
+        import importlib.util
+
+        for module, extra in self.requires:
+            if importlib.util.find_spec(module) is None:
+                return f"needs {module} (pip install 'gearmesh[{extra}]')"
+        return ""
 
     def resolved_params(self, quick: bool) -> dict[str, Any]:
         """The parameters of a full or a quick run."""
@@ -683,6 +696,8 @@ def run_benchmarks(
     started = _dt.datetime.now(_dt.UTC)
     t0 = time.perf_counter()
     results = {}
+    skipped = {c.name: c.missing() for c in cases if c.missing()}
+    cases = [c for c in cases if c.name not in skipped]
     for i, c in enumerate(cases, start=1):
         if progress is not None:
             progress(c.name, i, len(cases))
@@ -728,6 +743,7 @@ def run_benchmarks(
         "repeats": repeats,
         "machine": machine_info(),
         "cases": results,
+        "skipped": skipped,
         "derived": derived,
         "targets": targets,
     }
@@ -787,6 +803,10 @@ def format_report(result: Mapping[str, Any]) -> str:
                 f"), {r.get('designs_per_s', 0):,.0f} designs/s"
                 + (f"; REFUSED: {r['refused']}" if r.get("refused") else "")
             )
+    skipped = result.get("skipped", {})
+    if skipped:
+        lines.append("")
+        lines += [f"{name}: skipped, {why}" for name, why in skipped.items()]
     derived = result.get("derived", {})
     if derived:
         lines.append("")
@@ -874,6 +894,7 @@ register(
         run=_run_dynamics,
         params={**_DYN, "rpm_from": 6000.0, "rpm_to": 6000.0, "speeds": 1},
         work=_dynamics_work,
+        requires=(("numba", "dynamics"),),
     )
 )
 register(
@@ -885,6 +906,7 @@ register(
         params={**_DYN, "rpm_from": 1000.0, "rpm_to": 30000.0, "speeds": 200},
         quick_params={"speeds": 20},
         work=_dynamics_work,
+        requires=(("numba", "dynamics"),),
     )
 )
 register_target(
@@ -1208,6 +1230,7 @@ for _workers in (1, 2):
             params={"positions": 64, "samples": 16384, "workers": _workers},
             quick_params={"samples": 2048},
             work=lambda p: {"samples": int(p["samples"])},
+            requires=(("distributed", "dask"),),
         )
     )
 register_target(
