@@ -7,7 +7,8 @@ A run's directory::
                              the chunk size and the versions that computed it
     samples/part-NNNNNN.parquet   one file per finished chunk, written atomically; together a
                              Parquet dataset with one row per sample (``sample``, ``seed``, then
-                             the quantities in edge units: ``lste_ptp_um``, ...)
+                             the quantities in edge units: ``lste_ptp_um``, ...; with a speed,
+                             also ``dynamic_factor`` and ``contact_loss_fraction``)
     summary.csv, summary.json     percentiles, mean, spread and histograms of every quantity
 
 Sample ``i`` of root seed ``seed`` drew its deviations from
@@ -27,11 +28,12 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError, warn
-from ..studies.montecarlo import BOOLEAN_COLUMNS, SAMPLE_COLUMNS, percentile_summary
+from ..studies.montecarlo import BOOLEAN_COLUMNS, DYNAMIC_COLUMNS, SAMPLE_COLUMNS, percentile_summary
 from .export import COLUMN_UNITS, csv_text, dumps
 from .files import atomic_path, write_text
 
 __all__ = [
+    "DYNAMIC_EDGE_COLUMNS",
     "EDGE_COLUMNS",
     "FORMAT",
     "SampleStore",
@@ -47,6 +49,9 @@ EDGE_COLUMNS: dict[str, tuple[str, float]] = {
     k: COLUMN_UNITS.get(k, (f"{k}_um", 1e6) if SAMPLE_COLUMNS[k][1] == "m" else (k, 1.0))
     for k in SAMPLE_COLUMNS
 }
+# the columns of a run with a speed (inputs with "dynamics"): dimensionless, exported as named
+DYNAMIC_EDGE_COLUMNS: dict[str, tuple[str, float]] = {k: (k, 1.0) for k in DYNAMIC_COLUMNS}
+_MEANINGS = {k: v[0] for k, v in {**SAMPLE_COLUMNS, **DYNAMIC_COLUMNS}.items()}
 
 
 def _canonical(obj: Any) -> str:
@@ -83,6 +88,12 @@ class SampleStore:
         self.n_samples = int(n_samples)
         self.chunk_size: int | None = None
         self.parts = self.directory / "samples"
+
+    @property
+    def columns(self) -> dict[str, tuple[str, float]]:
+        """SI column -> (exported name, factor) of this run: :data:`EDGE_COLUMNS`, and
+        :data:`DYNAMIC_EDGE_COLUMNS` when its inputs have a speed (``dynamics``)."""
+        return {**EDGE_COLUMNS, **(DYNAMIC_EDGE_COLUMNS if "dynamics" in self.inputs else {})}
 
     # --- manifest ------------------------------------------------------------------------------
     @property
@@ -201,7 +212,7 @@ class SampleStore:
             "sample": pa.array(np.asarray(columns["sample"], dtype=np.int64)),
             "seed": pa.array(np.full(stop - start, seed, dtype=np.int64)),
         }
-        for key, (name, factor) in EDGE_COLUMNS.items():
+        for key, (name, factor) in self.columns.items():
             v = np.asarray(columns[key])
             data[name] = pa.array(v.astype(bool) if key in BOOLEAN_COLUMNS else v * factor)
         table = pa.table(data)
@@ -240,7 +251,7 @@ def summary_record(
     quantities: dict[str, Any] = {}
     shares: dict[str, float] = {}
     n = 0
-    for key, (name, factor) in EDGE_COLUMNS.items():
+    for key, (name, factor) in store.columns.items():
         v = store.column(name)
         n = len(v)
         if key in BOOLEAN_COLUMNS:
@@ -249,7 +260,7 @@ def summary_record(
         q = percentile_summary(v)
         if nominal is not None:
             q = {"nominal": nominal[key] * factor, **q}
-        quantities[name] = {"meaning": SAMPLE_COLUMNS[key][0], **q}
+        quantities[name] = {"meaning": _MEANINGS[key], **q}
     out: dict[str, Any] = {
         "format": FORMAT,
         "n_samples": n,
@@ -308,6 +319,9 @@ def summary_text(record: Mapping[str, Any]) -> str:
         f"{record['inputs']['n_periods']} mesh periods x {record['inputs']['positions']} positions"
         + (f" x {slices} face slices" if (slices := record["inputs"].get("n_face_slices", 1)) > 1 else ""),
     ]
+    dyn = record["inputs"].get("dynamics")
+    if dyn:
+        lines.append(f"dynamics: Kv and contact loss of every sample at {dyn['speed_rpm']:g} rpm")
     run = record.get("run")
     if run:
 

@@ -27,6 +27,7 @@ def read_montecarlo(raw: Any, where: str = "") -> MonteCarloSpec | None:
 
     label = "[montecarlo]"
     vals = schema.MONTECARLO.read(raw, where, label)
+    vals = {schema.MONTECARLO[k].name: v for k, v in vals.items()}  # speed_rpm fills speed (SI)
     try:
         return MonteCarloSpec(**vals)
     except InputError as exc:

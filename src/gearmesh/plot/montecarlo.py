@@ -25,8 +25,11 @@ def plot_distributions(
 ) -> Any:
     """Histogram (left) and empirical CDF (right) of each quantity of a run, with the nominal value
     and the 5th, 50th and 95th percentiles marked. ``store`` gives the columns
-    (:class:`gearmesh.io.export_montecarlo.SampleStore`), ``record`` the summary."""
+    (:class:`gearmesh.io.export_montecarlo.SampleStore`), ``record`` the summary. A run with a
+    speed also shows ``dynamic_factor`` when ``quantities`` is the default."""
     plt = _pyplot()
+    if quantities is MAIN_QUANTITIES and "dynamic_factor" in record["quantities"]:
+        quantities = (*MAIN_QUANTITIES, "dynamic_factor")
 
     fig, axes = plt.subplots(len(quantities), 2, figsize=(10, 2.6 * len(quantities)), squeeze=False)
     inputs = record["inputs"]

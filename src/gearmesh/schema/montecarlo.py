@@ -20,6 +20,7 @@ __all__ = [
     "SEED",
     "SIDEBANDS",
     "SPAN",
+    "SPEED",
     "TOLERANCE_CLASS",
     "WORKERS",
 ]
@@ -120,6 +121,21 @@ PERCENTILE = Field(
     default=90.0,
     flag="--percentile",
 )
+SPEED = Field(
+    "speed_rpm",
+    "pinion speed at which every sample's dynamic factor Kv (max dynamic / static mesh force) is computed; "
+    "not given: no dynamics",
+    unit="rpm",
+    attr="speed",
+    low=0.0,
+    high=1e6,
+    low_open=True,
+    default=None,
+    flag="--speed-rpm",
+    note="the dynamics settings (model, damping, samples_per_period, periods, inertias) come from the case's "
+    "[dynamics] table, as in gearmesh dynamics; each sample is one time integration (docs/montecarlo.md)",
+    example=3000.0,
+)
 ROBUST_SAMPLES = Field(
     "robust_samples",
     "samples every candidate design of optimize --robust is evaluated under (the same for all)",
@@ -141,6 +157,7 @@ MONTECARLO = Table(
         POSITIONS,
         SIDEBANDS,
         CHUNK_SIZE,
+        SPEED,
         PERCENTILE,
         ROBUST_SAMPLES,
     ),

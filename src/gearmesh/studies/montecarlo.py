@@ -53,6 +53,7 @@ from ..mesh import MeshModel, PathEvents, check_size, face_slices, solve_batch, 
 from ..stiffness import DEFAULT_OPTIONS, StiffnessOptions
 
 __all__ = [
+    "DYNAMIC_COLUMNS",
     "SAMPLE_COLUMNS",
     "MonteCarloSpec",
     "RobustEvaluator",
@@ -85,6 +86,16 @@ SAMPLE_COLUMNS: dict[str, tuple[str, str]] = {
     "corner_margin": ("smallest error minus approach at the path ends; negative is corner contact", "m"),
 }
 BOOLEAN_COLUMNS = ("corner_approach", "corner_recess")
+# output columns of a study with a speed (``speed_rpm``), filled by gearmesh.dynamics.tolerance
+# (this package does not import the dynamics): name -> (meaning, SI unit)
+DYNAMIC_COLUMNS: dict[str, tuple[str, str]] = {
+    "dynamic_factor": (
+        "dynamic factor Kv: largest dynamic mesh force over the static mesh force at speed_rpm "
+        "(gearmesh.dynamics.respond)",
+        "-",
+    ),
+    "contact_loss_fraction": ("fraction of the recorded time without drive-flank contact at speed_rpm", "-"),
+}
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)
@@ -92,7 +103,8 @@ class MonteCarloSpec:
     """A typed ``[montecarlo]`` (every field declared in :data:`gearmesh.schema.MONTECARLO`).
 
     ``tolerance_class`` None means not given (a study needs one); ``chunk_size`` None sizes the
-    tasks to about a second of work.
+    tasks to about a second of work; ``speed`` [rad/s] (``speed_rpm`` in the table) None means no
+    dynamic factor (:mod:`gearmesh.dynamics.tolerance` computes it when given).
     """
 
     tolerance_class: int | None = None
@@ -105,12 +117,13 @@ class MonteCarloSpec:
     chunk_size: int | None = None
     percentile: float = 90.0
     robust_samples: int = 64
+    speed: float | None = None
 
     def __post_init__(self) -> None:
         for f in _MC.MONTECARLO.fields:
-            value = getattr(self, f.key)
+            value = getattr(self, f.name)
             if value is not None:
-                object.__setattr__(self, f.key, f.check(value))
+                object.__setattr__(self, f.name, f.check(value))
 
     def required_class(self, how: str = "--tolerance-class Q or [montecarlo] tolerance_class") -> int:
         """The tolerance class, or an error naming how to give it."""
