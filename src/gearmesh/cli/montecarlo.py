@@ -1,5 +1,6 @@
 """``gearmesh montecarlo PAIR``: the scatter of LSTE, harmonics, stiffness and corner contact over an
-ISO 1328-1 tolerance class, on dask.distributed (needs the ``dask`` extra)."""
+ISO 1328-1 tolerance class, on dask.distributed (needs the ``dask`` extra); with ``--speed-rpm``
+also each sample's dynamic factor (:mod:`gearmesh.dynamics.tolerance`)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,10 @@ from .. import schema
 from ..errors import InputError
 from .common import PROG, Outputs, add_field_flag, field_value, load, torque
 
-HELP = "Monte Carlo tolerance study: LSTE, harmonics, stiffness, corner contact over an ISO 1328-1 class"
+HELP = (
+    "Monte Carlo tolerance study: LSTE, harmonics, stiffness, corner contact over an ISO 1328-1 class "
+    "(and Kv at --speed-rpm)"
+)
 EXAMPLE = "gearmesh montecarlo chen-shao-2013-model-1 --samples 10000 --tolerance-class 6 --output mc"
 
 _MC = schema.montecarlo
@@ -25,6 +29,7 @@ _FLAGS = (
     "positions",
     "sidebands",
     "chunk_size",
+    "speed_rpm",
 )
 
 
@@ -33,7 +38,13 @@ def add_spec_flags(p: argparse.ArgumentParser, keys: tuple[str, ...] = _FLAGS) -
     for key in keys:
         f = _MC.MONTECARLO[key]
         default = f"[montecarlo] {key}" + (f", else {f.default_text()}" if f.default is not None else "")
-        metavar = {"tolerance_class": "Q", "samples": "N", "seed": "S", "chunk_size": "N"}.get(key)
+        metavar = {
+            "tolerance_class": "Q",
+            "samples": "N",
+            "seed": "S",
+            "chunk_size": "N",
+            "speed_rpm": "RPM",
+        }.get(key)
         extra = {"metavar": metavar} if metavar and f.kind != "choice" else {}
         add_field_flag(p, f, dest=f"mc_{key}", default_text=default, **extra)
 
@@ -47,7 +58,8 @@ def spec_from(case: Any, args: argparse.Namespace, keys: tuple[str, ...] = _FLAG
     for key in keys:
         value = getattr(args, f"mc_{key}", None)
         if value is not None:
-            changes[key] = field_value(_MC.MONTECARLO[key], value)
+            f = _MC.MONTECARLO[key]
+            changes[f.name] = field_value(f, value)
     return dataclasses.replace(spec, **changes) if changes else spec
 
 
@@ -154,6 +166,11 @@ def run(args: argparse.Namespace) -> int:
         n_face_slices=case.analysis.n_face_slices,
         coupling_length=case.analysis.coupling_length,
     )
+    if spec.speed is not None:  # each sample's Kv at the speed, with the case's [dynamics] settings
+        from ..dynamics import DynamicsSpec
+        from ..dynamics.tolerance import dynamic_tolerance_study
+
+        study = dynamic_tolerance_study(study, case.dynamics or DynamicsSpec(), spec.speed)  # type: ignore[assignment]
     with contextlib.ExitStack() as stack:
         directory = args.output or stack.enter_context(tempfile.TemporaryDirectory(prefix="gearmesh-mc-"))
         store = SampleStore(directory, study.inputs(), spec.samples)
