@@ -111,10 +111,11 @@ def _check_directory(path: str) -> None:
 
 
 BYTES_PER_SAMPLE = 130  # the Parquet store (122 measured for the default columns) with a margin
+DYNAMIC_BYTES_PER_SAMPLE = 16  # the two float64 columns of --speed-rpm, uncompressed
 TEMPORARY_LIMIT = 10_000_000  # samples of a run without --output (its store lives in a temporary directory)
 
 
-def _check_disk(output: str | None, samples: int) -> None:
+def _check_disk(output: str | None, samples: int, per_sample: int = BYTES_PER_SAMPLE) -> None:
     """Refuse a run whose store would not fit on its disk, or a large one without --output."""
     import shutil
     import tempfile
@@ -123,12 +124,12 @@ def _check_disk(output: str | None, samples: int) -> None:
     if output is None and samples > TEMPORARY_LIMIT:
         raise InputError(
             f"--samples {samples:,} without --output: a run of more than {TEMPORARY_LIMIT:,} samples needs "
-            f"--output DIR (its samples take about {BYTES_PER_SAMPLE} bytes each)"
+            f"--output DIR (its samples take about {per_sample} bytes each)"
         )
     if output is not None:
         _check_directory(output)
     where = Path(output).resolve().parent if output is not None else Path(tempfile.gettempdir())
-    need = samples * BYTES_PER_SAMPLE
+    need = samples * per_sample
     free = shutil.disk_usage(where).free
     if need > free:
         raise InputError(
@@ -150,7 +151,11 @@ def run(args: argparse.Namespace) -> int:
     if args.scheduler is not None and args.workers is not None:
         raise InputError("--workers sets the size of the local cluster; it cannot go with --scheduler")
     workers = field_value(_MC.WORKERS, args.workers)
-    _check_disk(args.output, spec.samples)
+    _check_disk(
+        args.output,
+        spec.samples,
+        BYTES_PER_SAMPLE + (DYNAMIC_BYTES_PER_SAMPLE if spec.speed is not None else 0),
+    )
     Outputs.check(figures=[args.plot])
     _need_extra()
     from ..io.export_montecarlo import SampleStore, summary_record, summary_text, write_summary

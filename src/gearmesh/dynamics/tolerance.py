@@ -41,7 +41,7 @@ from ..studies.montecarlo import DYNAMIC_COLUMNS, ToleranceStudy
 from .analysis import integration_for, structure_for
 from .law import MeshLaw
 from .model import Structure
-from .solve import Integration, integrate_speeds
+from .solve import Integration, integrate_speeds, not_steady_warning
 from .spec import DynamicsSpec
 
 __all__ = ["DynamicToleranceStudy", "dynamic_tolerance_study"]
@@ -98,6 +98,8 @@ class DynamicToleranceStudy:
         st = self.study
         law = MeshLaw.from_model(self.dynamics_model, st.torque, deviations)
         raw = integrate_speeds(law, self.structure, np.array([self.speed]), self.integration, store=False)
+        if raw.response_spans[0] == 0:  # as respond warns; the last recorded spans are reported
+            not_steady_warning(raw.speeds * 30 / math.pi)
         acc = raw.acc[0]
         total_time = acc[4] if acc[4] > 0 else 1.0
         return float(acc[7] / law.force), float(acc[5] / total_time)
