@@ -177,3 +177,24 @@ def test_speed_in_the_table_turns_the_dynamics_on():
     spec = read_montecarlo({"tolerance_class": 6, "speed_rpm": 3000.0})
     assert spec is not None and spec.speed == pytest.approx(SPEED, rel=1e-15)
     assert read_montecarlo({"tolerance_class": 6}).speed is None
+
+
+@pytest.mark.filterwarnings(
+    "ignore::gearmesh.errors.RangeWarning"
+)  # the pinion's fillet is outside Sainsot's fit
+def test_helical_sample_is_respond_on_the_same_face_slices():
+    case = preset("iso-tr-6336-30-example-1")
+    mc = MonteCarloSpec(tolerance_class=6, positions=16, span="revolution")
+    st = tolerance_study(case.pair, case.torque, mc, n_face_slices=4)
+    speed = 1000.0 * math.pi / 30.0
+    kv = dynamic_tolerance_study(st, SPEC, speed).evaluate(1, 2)["dynamic_factor"][0]
+    an = respond(
+        case.pair,
+        SPEC,
+        speed=speed,
+        torque=case.torque,
+        deviations=st.sample(1),
+        span=st.span,
+        n_face_slices=4,
+    )
+    assert kv == pytest.approx(an.result.dynamic_factor, rel=1e-9)
