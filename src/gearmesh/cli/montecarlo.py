@@ -1,5 +1,6 @@
 """``gearmesh montecarlo PAIR``: the scatter of LSTE, harmonics, stiffness and corner contact over an
-ISO 1328-1 tolerance class, on dask.distributed (needs the ``dask`` extra)."""
+ISO 1328-1 tolerance class, on dask.distributed (needs the ``dask`` extra); with ``--speed-rpm``
+also each sample's dynamic factor (:mod:`gearmesh.dynamics.tolerance`)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,10 @@ from .. import schema
 from ..errors import InputError
 from .common import PROG, Outputs, add_field_flag, field_value, load, torque
 
-HELP = "Monte Carlo tolerance study: LSTE, harmonics, stiffness, corner contact over an ISO 1328-1 class"
+HELP = (
+    "Monte Carlo tolerance study: LSTE, harmonics, stiffness, corner contact over an ISO 1328-1 class "
+    "(and Kv at --speed-rpm)"
+)
 EXAMPLE = "gearmesh montecarlo chen-shao-2013-model-1 --samples 10000 --tolerance-class 6 --output mc"
 
 _MC = schema.montecarlo
@@ -25,6 +29,7 @@ _FLAGS = (
     "positions",
     "sidebands",
     "chunk_size",
+    "speed_rpm",
 )
 
 
@@ -33,7 +38,13 @@ def add_spec_flags(p: argparse.ArgumentParser, keys: tuple[str, ...] = _FLAGS) -
     for key in keys:
         f = _MC.MONTECARLO[key]
         default = f"[montecarlo] {key}" + (f", else {f.default_text()}" if f.default is not None else "")
-        metavar = {"tolerance_class": "Q", "samples": "N", "seed": "S", "chunk_size": "N"}.get(key)
+        metavar = {
+            "tolerance_class": "Q",
+            "samples": "N",
+            "seed": "S",
+            "chunk_size": "N",
+            "speed_rpm": "RPM",
+        }.get(key)
         extra = {"metavar": metavar} if metavar and f.kind != "choice" else {}
         add_field_flag(p, f, dest=f"mc_{key}", default_text=default, **extra)
 
@@ -47,7 +58,8 @@ def spec_from(case: Any, args: argparse.Namespace, keys: tuple[str, ...] = _FLAG
     for key in keys:
         value = getattr(args, f"mc_{key}", None)
         if value is not None:
-            changes[key] = field_value(_MC.MONTECARLO[key], value)
+            f = _MC.MONTECARLO[key]
+            changes[f.name] = field_value(f, value)
     return dataclasses.replace(spec, **changes) if changes else spec
 
 
@@ -99,10 +111,11 @@ def _check_directory(path: str) -> None:
 
 
 BYTES_PER_SAMPLE = 130  # the Parquet store (122 measured for the default columns) with a margin
+DYNAMIC_BYTES_PER_SAMPLE = 16  # the two float64 columns of --speed-rpm, uncompressed
 TEMPORARY_LIMIT = 10_000_000  # samples of a run without --output (its store lives in a temporary directory)
 
 
-def _check_disk(output: str | None, samples: int) -> None:
+def _check_disk(output: str | None, samples: int, per_sample: int = BYTES_PER_SAMPLE) -> None:
     """Refuse a run whose store would not fit on its disk, or a large one without --output."""
     import shutil
     import tempfile
@@ -111,12 +124,12 @@ def _check_disk(output: str | None, samples: int) -> None:
     if output is None and samples > TEMPORARY_LIMIT:
         raise InputError(
             f"--samples {samples:,} without --output: a run of more than {TEMPORARY_LIMIT:,} samples needs "
-            f"--output DIR (its samples take about {BYTES_PER_SAMPLE} bytes each)"
+            f"--output DIR (its samples take about {per_sample} bytes each)"
         )
     if output is not None:
         _check_directory(output)
     where = Path(output).resolve().parent if output is not None else Path(tempfile.gettempdir())
-    need = samples * BYTES_PER_SAMPLE
+    need = samples * per_sample
     free = shutil.disk_usage(where).free
     if need > free:
         raise InputError(
@@ -138,7 +151,11 @@ def run(args: argparse.Namespace) -> int:
     if args.scheduler is not None and args.workers is not None:
         raise InputError("--workers sets the size of the local cluster; it cannot go with --scheduler")
     workers = field_value(_MC.WORKERS, args.workers)
-    _check_disk(args.output, spec.samples)
+    _check_disk(
+        args.output,
+        spec.samples,
+        BYTES_PER_SAMPLE + (DYNAMIC_BYTES_PER_SAMPLE if spec.speed is not None else 0),
+    )
     Outputs.check(figures=[args.plot])
     _need_extra()
     from ..io.export_montecarlo import SampleStore, summary_record, summary_text, write_summary
@@ -154,6 +171,11 @@ def run(args: argparse.Namespace) -> int:
         n_face_slices=case.analysis.n_face_slices,
         coupling_length=case.analysis.coupling_length,
     )
+    if spec.speed is not None:  # each sample's Kv at the speed, with the case's [dynamics] settings
+        from ..dynamics import DynamicsSpec
+        from ..dynamics.tolerance import dynamic_tolerance_study
+
+        study = dynamic_tolerance_study(study, case.dynamics or DynamicsSpec(), spec.speed)  # type: ignore[assignment]
     with contextlib.ExitStack() as stack:
         directory = args.output or stack.enter_context(tempfile.TemporaryDirectory(prefix="gearmesh-mc-"))
         store = SampleStore(directory, study.inputs(), spec.samples)
