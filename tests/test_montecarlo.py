@@ -371,3 +371,18 @@ def test_cli_without_the_extra_says_so(capsys, monkeypatch):
         err.count("\n") == 1
         and "needs the dask extra (distributed is missing): pip install 'gearmesh[dask]'" in err
     )
+
+
+def test_cli_optimize_robust_says_it_ignores_the_tables_speed(tmp_path, capsys):
+    """[montecarlo] speed_rpm (for gearmesh montecarlo) in the file of optimize --robust: a warning
+    that it is not used, not a silent drop."""
+    code, text, _ = run_cli(["example-config"], capsys)
+    assert code == 0
+    assert "\n[montecarlo]" not in text  # the example's table is commented out: add one
+    text += "\n[montecarlo]\nspeed_rpm = 3000\n"
+    f = tmp_path / "pair.toml"
+    f.write_text(text, encoding="utf-8")
+    argv = ["optimize", str(f), "--robust", "--tolerance-class", "6", "--samples", "4", "--positions", "20", "--grid", "3"]
+    code, _, err = run_cli([*argv, "--format", "json"], capsys)
+    assert code == 0, err
+    assert "speed_rpm is not used by optimize --robust" in err

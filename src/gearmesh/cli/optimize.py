@@ -131,6 +131,17 @@ def _robust(case: Any, args: argparse.Namespace, spec: Any, base: Any) -> Any:
 
     mc = mc_spec_from(case, args, _ROBUST_KEYS)
     mc.required_class("--tolerance-class Q or [montecarlo] tolerance_class with --robust")
+    if mc.speed is not None:  # the table is shared with gearmesh montecarlo; said, not dropped silently
+        import warnings
+
+        from ..errors import GearmeshWarning
+
+        warnings.warn(
+            "[montecarlo] speed_rpm is not used by optimize --robust (its objective is static); ignored",
+            GearmeshWarning,
+            stacklevel=2,
+        )
+        mc = dataclasses.replace(mc, speed=None)
     if args.positions is not None:
         mc = dataclasses.replace(mc, positions=positions(args.positions))
     return robust_evaluator(
