@@ -175,3 +175,17 @@ def test_benchmark_case_without_its_extra_is_skipped_saying_which(monkeypatch):
     assert "gearmesh_no_such_module" in why and "gearmesh[dask]" in why
     assert f"{case.name}: skipped, {why}" in format_report(result)
     assert CASES["montecarlo_local_2workers"].requires == (("distributed", "dask"),)
+
+
+def test_benchmark_report_header_names_cases_run_once_without_warm_up():
+    """The header's "N repeats after 1 warm-up run" is not said of a case that ran otherwise."""
+    times = {"median_s": 1.0, "min_s": 1.0, "max_s": 1.0, "iqr_s": 0.0, "work": {}}
+    result = {
+        "repeats": 5,
+        "cases": {
+            "usual": {**times, "repeats": 5, "warmup_runs": 1},
+            "once": {**times, "repeats": 1, "warmup_runs": 0},
+        },
+    }
+    header = format_report(result).splitlines()[0]
+    assert "once: 1 run(s), no warm-up" in header and "usual:" not in header

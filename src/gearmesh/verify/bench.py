@@ -764,9 +764,17 @@ def _fmt_time(t: float | None) -> str:
 def format_report(result: Mapping[str, Any]) -> str:
     """A plain-text table of a :func:`run_benchmarks` result: timings, per-position cost, targets."""
     m = result.get("machine", {})
+    cases = result.get("cases", {})
+    single = [
+        f"{n}: {r.get('repeats')} run(s){'' if r.get('warmup_runs', 1) else ', no warm-up'}"
+        for n, r in cases.items()
+        if r.get("repeats") != result.get("repeats") or not r.get("warmup_runs", 1)
+    ]
     lines = [
         f"gearmesh benchmarks ({'quick' if result.get('quick') else 'full'} mode, "
-        f"{result.get('repeats')} repeats after 1 warm-up run; median, min, max, IQR of the timed runs)",
+        f"{result.get('repeats')} repeats after 1 warm-up run; median, min, max, IQR of the timed runs"
+        + (f"; {'; '.join(single)}" if single else "")
+        + ")",
         f"machine: {m.get('cpu_model') or '?'}, {m.get('cpu_usable')} of {m.get('cpu_count')} CPUs usable, "
         f"{m.get('platform')}",
         f"python {m.get('python')} ({m.get('python_implementation')}), numpy {m.get('numpy')}, "
