@@ -122,6 +122,8 @@ def test_cli_writes_the_dynamic_factor_column(tmp_path, capsys):
     ref = dynamic_tolerance_study(st, SPEC, SPEED).evaluate(0, 4)["dynamic_factor"]
     order = np.argsort(table.column("sample").to_numpy())
     np.testing.assert_array_equal(kv[order], ref)
+    assert "did not reach" not in err  # every sample settled, so no warning
+    assert np.all(table.column("dynamic_unsteady").to_numpy() == 0.0)
     # a resume at another speed is refused
     code, _, err = run_cli([*argv[:7], "2000", *argv[8:]], capsys)
     assert code == 2 and "speed_rpm" in err
@@ -198,3 +200,32 @@ def test_helical_sample_is_respond_on_the_same_face_slices():
         n_face_slices=4,
     )
     assert kv == pytest.approx(an.result.dynamic_factor, rel=1e-9)
+
+
+def test_a_sample_that_does_not_settle_is_flagged_as_respond_warns():
+    """``dynamic_unsteady`` is 1 exactly where :func:`respond` warns that the response did not become
+    periodic (a steady-state tolerance no response meets), 0 where it settles (the default)."""
+    from gearmesh.errors import GearmeshWarning
+
+    case, st = _study(6)
+    never = DynamicsSpec(samples_per_period=16, periods=20, record_spans=1, steady_tolerance=1e-300)
+    with pytest.warns(GearmeshWarning, match="no periodic steady state"):
+        respond(case.pair, never, speed=SPEED, torque=case.torque, deviations=st.sample(0), span=st.span)
+    with pytest.warns(GearmeshWarning, match="no periodic steady state"):
+        cols = dynamic_tolerance_study(st, never, SPEED).evaluate(0, 2)
+    assert np.all(cols["dynamic_unsteady"] == 1.0)
+    settled = dynamic_tolerance_study(st, SPEC, SPEED).evaluate(0, 2)  # warnings are errors here
+    assert np.all(settled["dynamic_unsteady"] == 0.0)
+
+
+def test_cli_says_how_many_samples_did_not_settle(tmp_path, capsys):
+    pytest.importorskip("distributed", reason="needs the dask extra (pip install gearmesh[dask])")
+    pytest.importorskip("pyarrow", reason="needs the dask extra (pip install gearmesh[dask])")
+    cfg = tmp_path / "m1.toml"
+    cfg.write_text(f'preset = "{M1}"\n{FAST_DYNAMICS}steady_tolerance = 1e-300\n')
+    argv = ["montecarlo", str(cfg), "--samples", "3", "--tolerance-class", "6", "--speed-rpm", "3000"]
+    argv += ["--workers", "1", "--span", "revolution", "--positions", "16", "--quiet", "--format", "json"]
+    code, out, err = run_cli(argv, capsys)
+    assert code == 0, err
+    assert "3 of 3 samples did not reach their periodic steady state" in err
+    assert json.loads(out)["quantities"]["dynamic_unsteady"]["mean"] == 1.0

@@ -111,7 +111,7 @@ def _check_directory(path: str) -> None:
 
 
 BYTES_PER_SAMPLE = 130  # the Parquet store (122 measured for the default columns) with a margin
-DYNAMIC_BYTES_PER_SAMPLE = 16  # the two float64 columns of --speed-rpm, uncompressed
+DYNAMIC_BYTES_PER_SAMPLE = 24  # the three float64 columns of --speed-rpm, uncompressed
 TEMPORARY_LIMIT = 10_000_000  # samples of a run without --output (its store lives in a temporary directory)
 
 
@@ -216,6 +216,14 @@ def run(args: argparse.Namespace) -> int:
             print(f"{PROG}: interrupted; {where}", file=sys.stderr)
             return 130
         record = summary_record(store, study.nominal(), stats)
+        unsteady = record["quantities"].get("dynamic_unsteady")
+        if unsteady is not None and unsteady["max"] > 0:  # the workers' warnings do not reach this process
+            n_unsteady = round(unsteady["mean"] * unsteady["n"])
+            print(
+                f"{PROG}: warning: {n_unsteady} of {unsteady['n']} samples did not reach their periodic "
+                "steady state at this speed (column dynamic_unsteady): raise [dynamics] periods",
+                file=sys.stderr,
+            )
         if args.output:
             for path in write_summary(store, record):
                 print(f"{PROG}: wrote {path}", file=sys.stderr)

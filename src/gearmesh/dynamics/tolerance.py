@@ -93,16 +93,18 @@ class DynamicToleranceStudy:
         (the static columns of a chunk are still computed in the study's aligned blocks)."""
         return 1
 
-    def respond_sample(self, deviations: PairDeviations | None) -> tuple[float, float]:
-        """Kv and the contact-loss fraction of the pair with ``deviations`` at :attr:`speed`."""
+    def respond_sample(self, deviations: PairDeviations | None) -> tuple[float, float, float]:
+        """Kv, the contact-loss fraction and 1.0 if the response did not settle (else 0.0) of the
+        pair with ``deviations`` at :attr:`speed`."""
         st = self.study
         law = MeshLaw.from_model(self.dynamics_model, st.torque, deviations)
         raw = integrate_speeds(law, self.structure, np.array([self.speed]), self.integration, store=False)
-        if raw.response_spans[0] == 0:  # as respond warns; the last recorded spans are reported
+        unsteady = raw.response_spans[0] == 0
+        if unsteady:  # as respond warns; the last recorded spans are reported (and the column says so)
             not_steady_warning(raw.speeds * 30 / math.pi)
         acc = raw.acc[0]
         total_time = acc[4] if acc[4] > 0 else 1.0
-        return float(acc[7] / law.force), float(acc[5] / total_time)
+        return float(acc[7] / law.force), float(acc[5] / total_time), float(unsteady)
 
     def evaluate(self, start: int, stop: int) -> dict[str, np.ndarray]:
         """The study's columns (:meth:`ToleranceStudy.evaluate`) and those of ``DYNAMIC_COLUMNS``
@@ -110,16 +112,20 @@ class DynamicToleranceStudy:
         out = self.study.evaluate(start, stop)
         kv = np.empty(stop - start)
         loss = np.empty(stop - start)
+        unsteady = np.empty(stop - start)
         for j, i in enumerate(range(start, stop)):
-            kv[j], loss[j] = self.respond_sample(self.study.sample(i))
+            kv[j], loss[j], unsteady[j] = self.respond_sample(self.study.sample(i))
         out["dynamic_factor"] = kv
         out["contact_loss_fraction"] = loss
+        out["dynamic_unsteady"] = unsteady
         return out
 
     def nominal(self) -> dict[str, float]:
         """The columns of the nominal pair (the case's reliefs only) [SI]."""
         out = self.study.nominal()
-        out["dynamic_factor"], out["contact_loss_fraction"] = self.respond_sample(self.study.deviations)
+        out["dynamic_factor"], out["contact_loss_fraction"], out["dynamic_unsteady"] = self.respond_sample(
+            self.study.deviations
+        )
         return out
 
     def seconds_per_sample(self, blocks: int = 1) -> float:

@@ -8,7 +8,7 @@ A run's directory::
     samples/part-NNNNNN.parquet   one file per finished chunk, written atomically; together a
                              Parquet dataset with one row per sample (``sample``, ``seed``, then
                              the quantities in edge units: ``lste_ptp_um``, ...; with a speed,
-                             also ``dynamic_factor`` and ``contact_loss_fraction``)
+                             also ``dynamic_factor``, ``contact_loss_fraction``, ``dynamic_unsteady``)
     summary.csv, summary.json     percentiles, mean, spread and histograms of every quantity
 
 Sample ``i`` of root seed ``seed`` drew its deviations from

@@ -95,6 +95,11 @@ DYNAMIC_COLUMNS: dict[str, tuple[str, str]] = {
         "-",
     ),
     "contact_loss_fraction": ("fraction of the recorded time without drive-flank contact at speed_rpm", "-"),
+    "dynamic_unsteady": (
+        "1 where the response did not reach its periodic steady state in the integrated periods "
+        "(the last recorded spans are reported, as gearmesh.dynamics.respond does with a warning), else 0",
+        "-",
+    ),
 }
 
 
