@@ -85,3 +85,9 @@ def test_bad_input_is_one_line_exit_2(capsys, tmp_path, flags, toml, key):
     assert len(lines) == 1 and lines[0].startswith("gearmesh: error:"), err
     assert key in lines[0]
     assert "Traceback" not in err and out == ""
+
+
+def test_a_speed_too_low_to_integrate_is_refused(capsys):
+    """1e-300 rpm once wrapped the sub-step count to a negative integer (LinAlgError, exit 70)."""
+    code, _, err = run_cli(["dynamics", M1, "--speed-rpm", "1e-300"], capsys)
+    assert code == 2 and err.count("\n") == 1 and "time steps (limit 2e+10)" in err, err

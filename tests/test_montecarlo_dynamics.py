@@ -204,15 +204,15 @@ def test_helical_sample_is_respond_on_the_same_face_slices():
 
 def test_a_sample_that_does_not_settle_is_flagged_as_respond_warns():
     """``dynamic_unsteady`` is 1 exactly where :func:`respond` warns that the response did not become
-    periodic (a steady-state tolerance no response meets), 0 where it settles (the default)."""
+    periodic (a steady-state tolerance no response meets), 0 where it settles (the default); the
+    samples do not warn themselves (their warnings would come from the workers)."""
     from gearmesh.errors import GearmeshWarning
 
     case, st = _study(6)
     never = DynamicsSpec(samples_per_period=16, periods=20, record_spans=1, steady_tolerance=1e-300)
     with pytest.warns(GearmeshWarning, match="no periodic steady state"):
         respond(case.pair, never, speed=SPEED, torque=case.torque, deviations=st.sample(0), span=st.span)
-    with pytest.warns(GearmeshWarning, match="no periodic steady state"):
-        cols = dynamic_tolerance_study(st, never, SPEED).evaluate(0, 2)
+    cols = dynamic_tolerance_study(st, never, SPEED).evaluate(0, 2)  # flagged, not warned (warnings are errors)
     assert np.all(cols["dynamic_unsteady"] == 1.0)
     settled = dynamic_tolerance_study(st, SPEC, SPEED).evaluate(0, 2)  # warnings are errors here
     assert np.all(settled["dynamic_unsteady"] == 0.0)
@@ -229,3 +229,16 @@ def test_cli_says_how_many_samples_did_not_settle(tmp_path, capsys):
     assert code == 0, err
     assert "3 of 3 samples did not reach their periodic steady state" in err
     assert json.loads(out)["quantities"]["dynamic_unsteady"]["mean"] == 1.0
+
+
+@pytest.mark.parametrize(
+    ("speed", "samples", "what"),
+    [("1e-300", "2", "one sample at 1e-300 rpm needs about"), ("30", "100000", "100,000 samples at 30 rpm need about")],
+)
+def test_runs_beyond_the_step_bound_are_refused_up_front(capsys, speed, samples, what):
+    """A speed so low that one integration (or all the samples' together) exceeds the step bound
+    of a dynamics run: one line, exit 2, before any sample (1e-300 rpm once wrapped the step count
+    to a negative integer and failed with a singular matrix)."""
+    argv = ["montecarlo", M1, "--samples", samples, "--tolerance-class", "6", "--speed-rpm", speed]
+    code, _, err = run_cli([*argv, "--workers", "1", "--span", "revolution", "--positions", "16", "--quiet"], capsys)
+    assert code == 2 and err.count("\n") == 1 and what in err and "time steps (limit 2e+10)" in err, err

@@ -176,6 +176,7 @@ def run(args: argparse.Namespace) -> int:
         from ..dynamics.tolerance import dynamic_tolerance_study
 
         study = dynamic_tolerance_study(study, case.dynamics or DynamicsSpec(), spec.speed)  # type: ignore[assignment]
+        study.check_samples(spec.samples)  # type: ignore[attr-defined]
     with contextlib.ExitStack() as stack:
         directory = args.output or stack.enter_context(tempfile.TemporaryDirectory(prefix="gearmesh-mc-"))
         store = SampleStore(directory, study.inputs(), spec.samples)

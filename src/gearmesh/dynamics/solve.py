@@ -136,7 +136,19 @@ def _common(law: MeshLaw, st: Structure, it: Integration) -> dict[str, object]:
 def _n_sub(law: MeshLaw, omega_max: float, steps_per_mode: int, speed: np.ndarray) -> np.ndarray:
     """Sub-steps per grid interval so that the highest mode has ``steps_per_mode`` steps a period."""
     n = np.ceil(law.angle_step * omega_max * steps_per_mode / (2.0 * math.pi * speed) - 1e-9)
-    return np.maximum(n, 1.0).astype(np.int64)
+    # held below 2^62 so that the cast cannot wrap (a speed of 1e-300 rad/s asks for ~1e300); the
+    # step count of such a run is then far above MAX_STEPS and refused by the caller
+    return np.clip(n, 1.0, 2.0**62).astype(np.int64)
+
+
+def run_steps(law: MeshLaw, st: Structure, speeds: np.ndarray, it: Integration) -> float:
+    """Time steps at most of :func:`integrate_speeds` with these arguments (settling and recording
+    every speed), the figure its :data:`MAX_STEPS` bound applies to."""
+    n_sub = _n_sub(
+        law, st.highest_frequency(law.peak_stiffness), it.steps_per_mode, np.asarray(speeds, dtype=float)
+    )
+    spans_settle = max(2, math.ceil(it.periods / law.n_periods))
+    return float(np.sum(n_sub)) * (spans_settle + it.record_spans) * law.n_samples
 
 
 def integrate_speeds(
@@ -169,7 +181,7 @@ def integrate_speeds(
     s_count = speeds.size
     nd = st.n_dofs
     m = law.n_springs
-    total_steps = float(np.sum(n_sub)) * (max_settle + n_record)
+    total_steps = run_steps(law, st, speeds, it)
     if total_steps > MAX_STEPS:
         raise InputError(
             f"the run needs about {total_steps:.3g} time steps (limit {MAX_STEPS:.3g}); ask for fewer periods, "

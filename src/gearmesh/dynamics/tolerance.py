@@ -36,12 +36,13 @@ from typing import Any
 import numpy as np
 
 from ..deviations import PairDeviations
+from ..errors import InputError
 from ..mesh import MeshModel, check_size
 from ..studies.montecarlo import DYNAMIC_COLUMNS, ToleranceStudy
 from .analysis import integration_for, structure_for
 from .law import MeshLaw
 from .model import Structure
-from .solve import Integration, integrate_speeds, not_steady_warning
+from .solve import MAX_STEPS, Integration, integrate_speeds, run_steps
 from .spec import DynamicsSpec
 
 __all__ = ["DynamicToleranceStudy", "dynamic_tolerance_study"]
@@ -83,6 +84,25 @@ class DynamicToleranceStudy:
         object.__setattr__(self, "dynamics_model", model)
         object.__setattr__(self, "structure", structure_for(st.pair, self.spec, st.force))
         object.__setattr__(self, "integration", integration_for(st.pair, self.spec))
+        self.check_samples(1)
+
+    def steps_per_sample(self) -> float:
+        """Time steps at most of one sample's integration (:func:`~gearmesh.dynamics.solve.run_steps`
+        of the nominal pair: the errors do not change the step)."""
+        law = MeshLaw.from_model(self.dynamics_model, self.study.torque, None)
+        return run_steps(law, self.structure, np.array([self.speed]), self.integration)
+
+    def check_samples(self, n_samples: int) -> None:
+        """Refuse, before any work, ``n_samples`` samples whose integrations together exceed the
+        step bound of one dynamics run (:data:`~gearmesh.dynamics.solve.MAX_STEPS`)."""
+        total = self.steps_per_sample() * n_samples
+        if total > MAX_STEPS:
+            raise InputError(
+                f"{'one sample' if n_samples == 1 else f'{n_samples:,} samples'} at "
+                f"{self.speed * 30 / math.pi:.6g} rpm {'needs' if n_samples == 1 else 'need'} about {total:.3g} time "
+                f"steps (limit {MAX_STEPS:.3g}); ask for fewer samples, [dynamics] periods or "
+                "samples_per_period, or a higher --speed-rpm"
+            )
 
     def __repr__(self) -> str:
         return f"DynamicToleranceStudy({self.speed * 30 / math.pi:g} rpm, {self.spec.model}, {self.study!r})"
@@ -99,9 +119,9 @@ class DynamicToleranceStudy:
         st = self.study
         law = MeshLaw.from_model(self.dynamics_model, st.torque, deviations)
         raw = integrate_speeds(law, self.structure, np.array([self.speed]), self.integration, store=False)
+        # as in respond, the last recorded spans are reported; not warned here (the warning would
+        # come from a worker, unformatted): the column says so and the command counts them
         unsteady = raw.response_spans[0] == 0
-        if unsteady:  # as respond warns; the last recorded spans are reported (and the column says so)
-            not_steady_warning(raw.speeds * 30 / math.pi)
         acc = raw.acc[0]
         total_time = acc[4] if acc[4] > 0 else 1.0
         return float(acc[7] / law.force), float(acc[5] / total_time), float(unsteady)
