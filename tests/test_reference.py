@@ -189,3 +189,20 @@ def test_benchmark_report_header_names_cases_run_once_without_warm_up():
     }
     header = format_report(result).splitlines()[0]
     assert "once: 1 run(s), no warm-up" in header and "usual:" not in header
+
+
+def test_a_refused_memory_benchmark_does_not_pass_its_target(monkeypatch):
+    """sweep_memory refused up front by the budget: no peak is reported, so its target is not met."""
+    import gearmesh.verify.memory as vm
+
+    def refused(argv, **kw):
+        return {"exit": 2, "peak_rss_bytes": 40 * 2**20, "wall_s": 0.4, "n_designs": 10**7, "estimate_bytes": 3 * 2**30,
+                "stderr": "gearmesh: error: the sweep needs about 3 GiB\n"}
+
+    monkeypatch.setattr(vm, "measure", refused)
+    result = run_benchmarks(["sweep_memory"], quick=True, repeats=1)
+    case = result["cases"]["sweep_memory"]
+    assert case["peak_rss_bytes"] is None and case["designs_per_s"] is None
+    target = next(t for t in result["targets"] if t["case"] == "sweep_memory")
+    assert target["pass"] is None
+    assert "REFUSED up front: gearmesh: error: the sweep needs about 3 GiB" in format_report(result)

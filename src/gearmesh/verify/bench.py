@@ -805,11 +805,14 @@ def format_report(result: Mapping[str, Any]) -> str:
     if memory:
         lines.append("")
         for name, r in memory:
+            designs = f"{r.get('work', {}).get('designs', 0):,} designs"
+            estimated = f"estimated {r.get('estimate_bytes', 0) / 2**20:.0f} MiB"
+            if r.get("refused"):
+                lines.append(f"{name}: {designs} ({estimated}) REFUSED up front: {r['refused']}")
+                continue
             lines.append(
-                f"{name}: peak resident memory {r['peak_rss_bytes'] / 2**20:.0f} MiB for "
-                f"{r.get('work', {}).get('designs', 0):,} designs (estimated {r.get('estimate_bytes', 0) / 2**20:.0f} MiB"
-                f"), {r.get('designs_per_s', 0):,.0f} designs/s"
-                + (f"; REFUSED: {r['refused']}" if r.get("refused") else "")
+                f"{name}: peak resident memory {r['peak_rss_bytes'] / 2**20:.0f} MiB for {designs} "
+                f"({estimated}), {r.get('designs_per_s', 0):,.0f} designs/s"
             )
     skipped = result.get("skipped", {})
     if skipped:
@@ -1363,12 +1366,14 @@ def _run_sweep_memory(state: dict[str, Any]) -> Any:
 
 
 def _sweep_memory_metrics(result: Mapping[str, Any]) -> dict[str, Any]:
+    """The figures of the run; a run refused up front has none (its target reads "not run")."""
+    done = result["exit"] == 0
     return {
-        "peak_rss_bytes": result["peak_rss_bytes"],
+        "peak_rss_bytes": result["peak_rss_bytes"] if done else None,
         "estimate_bytes": result["estimate_bytes"],
         "run_wall_s": result["wall_s"],
-        "designs_per_s": result["n_designs"] / result["wall_s"],
-        "refused": result["stderr"].strip() if result["exit"] != 0 else "",
+        "designs_per_s": result["n_designs"] / result["wall_s"] if done else None,
+        "refused": "" if done else result["stderr"].strip(),
     }
 
 
