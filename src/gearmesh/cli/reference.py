@@ -187,7 +187,7 @@ def _library() -> str:
         "## 4. Size limits",
         "",
         f"* One mesh analysis (`gearmesh mesh`, `gearmesh.mesh.analyse`): at most {MESH_POSITIONS_LIMIT:,} positions over",
-        "  its span (positions per period times periods); a result costs about 2.3 kB per position as JSON.",
+        "  its span (positions per period times periods); a result written as JSON takes about 2.5 kB of memory per position.",
         f"* A sweep: at most {s.studies.SWEEP_VALUES_LIMIT:,} values per parameter and {s.studies.SWEEP_DESIGNS_LIMIT:,}",
         f"  designs per grid; per-position curves (`--curves`) at most {CURVE_LIMIT / 2**30:g} GiB over the whole sweep",
         "  (refused up front with the estimate).",
@@ -205,7 +205,7 @@ def _library() -> str:
         "  column and design); `sweep_chunks` yields it a chunk at a time.",
         "* `gearmesh mesh`, `gearmesh map` (the Rp map, the Harris map) and `gearmesh compare` hold their",
         "  whole result and its text: their memory grows with the designs, loads, positions and face slices",
-        "  (a mesh analysis to JSON takes about 3 kB per position, to CSV 1.7 kB). They are refused up front",
+        "  (a mesh analysis to JSON about 2.5 kB per position, to CSV 1.8 kB). They are refused up front",
         "  by the same budget, from models of their own fitted the same way.",
         "",
     ]

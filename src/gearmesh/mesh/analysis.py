@@ -17,7 +17,9 @@ from .result import CrackEffect, MeshResult
 
 __all__ = ["MESH_POSITIONS_LIMIT", "MeshAnalysis", "analyse", "check_size"]
 
-MESH_POSITIONS_LIMIT = 2_000_000  # positions x periods of one analysis (a result costs ~2.3 kB each as JSON)
+MESH_POSITIONS_LIMIT = (
+    2_000_000  # positions x periods of one analysis (held for JSON output, ~2.5 kB of memory each)
+)
 
 
 def check_size(n_positions: int, n_periods: int, name: str = "positions") -> None:
@@ -26,7 +28,7 @@ def check_size(n_positions: int, n_periods: int, name: str = "positions") -> Non
     if total > MESH_POSITIONS_LIMIT:
         raise InputError(
             f"{name} = {n_positions} over {n_periods} mesh period(s) is {total:,} positions; "
-            f"the limit is {MESH_POSITIONS_LIMIT:,} (about 2.3 kB each for the JSON output)"
+            f"the limit is {MESH_POSITIONS_LIMIT:,} (about 2.5 kB of memory each for the JSON output)"
         )
 
 
