@@ -475,3 +475,60 @@ def test_mesh_model_bounds_measured_peaks(argv):
 
     p = measure(argv, timeout=300)
     assert p["peak_rss_bytes"] < p["estimate_bytes"] < 1.6 * p["peak_rss_bytes"], p
+
+
+def test_interrupted_stream_to_stdout_says_it_is_incomplete(tmp_path):
+    """A sweep streamed to standard output writes chunk by chunk, so Ctrl-C leaves part of it there:
+    the message says so instead of claiming that no partial output was left."""
+    out = tmp_path / "part.csv"
+    cmd = [sys.executable, "-c", "import sys; from _gearmesh_cli import main; sys.exit(main())"]
+    argv = ["sweep", M1, "--set", "cn=0:1.8:3000", "--set", "ln=0:1.4:3000", "--positions", "20", "--format", "csv", "--quiet"]
+    with open(out, "w") as fh:
+        p = subprocess.Popen([*cmd, *argv], stdout=fh, stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint)
+        deadline = time.monotonic() + 60
+        while out.stat().st_size == 0 and time.monotonic() < deadline:  # the first chunk is out
+            time.sleep(0.05)
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate(timeout=60)
+    assert p.returncode == 130
+    assert err.strip() == "gearmesh: interrupted; standard output is incomplete, no output file was left", err
+    assert out.stat().st_size > 0
+
+
+def test_error_mid_stream_to_stdout_says_it_is_incomplete(capsys):
+    """Bad input found while a stream to standard output is being written: the line says that what
+    standard output got is incomplete."""
+
+    def writer(fh):
+        fh.write("a,b\n1,2\n")
+        raise InputError("crack_q0_mm = 50 mm leaves no load-bearing section")
+
+    out = Outputs()
+    out.stream(None, writer)
+    with pytest.raises(InputError, match=r"load-bearing section; standard output is incomplete$"):
+        out.commit()
+    assert capsys.readouterr().out == "a,b\n1,2\n"
+
+
+def test_every_swept_crack_is_checked_before_the_first_chunk(capsys, small_chunks):
+    """A crack of the sweep that leaves no load-bearing section is refused before any design is
+    written (it used to fail at its chunk, after the earlier chunks had gone to standard output)."""
+    # 2 x 16 designs in chunks of 7: the sound crack's 16 designs fill the first chunks
+    code = main(["sweep", M1, "--set", "crack_q0_mm=0.5,50", "--set", "cn=0:1:16", "--positions", "20", "--format", "csv", "--quiet"])
+    cap = capsys.readouterr()
+    assert code == 2 and cap.out == "" and cap.err.count("\n") == 1, cap.err
+    assert "standard output is incomplete" not in cap.err
+
+
+def test_list_sweep_of_cracks_builds_each_distinct_crack_once(monkeypatch):
+    spec = SweepSpec(values={"crack_q0_mm": (0.0, 1.0, 0.0, 1.0), "cn": (0.0, 0.5, 1.0, 1.5)}, mode="list")
+    plan = plan_sweep(PAIR, spec, torque=150.0, n_positions=20)
+    keys = SWEEP._crack_keys(plan)
+    assert len(keys) == 2 and [k[0] for k in keys] == [0.0, 1.0]
+    built = []
+    real = SWEEP._evaluator
+    monkeypatch.setattr(SWEEP, "_evaluator", lambda plan, key: built.append(key) or real(plan, key))
+    joined = list(sweep_chunks(plan, chunk_size=3))
+    assert sorted(built) == sorted(keys)  # up front, once each, none rebuilt per chunk
+    whole = sweep(PAIR, spec.designs(), torque=150.0, n_positions=20)
+    np.testing.assert_array_equal(np.concatenate([t.columns["lste_ptp"] for t in joined]), whole.columns["lste_ptp"])

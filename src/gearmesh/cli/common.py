@@ -26,6 +26,7 @@ __all__ = [
     "PROG",
     "Outputs",
     "Progress",
+    "StdoutIncomplete",
     "add_field_flag",
     "add_memory_budget",
     "add_quiet",
@@ -303,9 +304,14 @@ class Outputs:
         try:
             with contextlib.ExitStack() as stack:
                 for path, obj in self.items:
-                    if path is None:  # a stream to standard output
-                        obj.writer(sys.stdout)
-                        sys.stdout.flush()
+                    if path is None:  # a stream to standard output: what it wrote stays written
+                        try:
+                            obj.writer(sys.stdout)
+                            sys.stdout.flush()
+                        except KeyboardInterrupt:
+                            raise StdoutIncomplete from None
+                        except InputError as exc:
+                            raise InputError(f"{exc}; standard output is incomplete") from None
                         continue
                     tmp = stack.enter_context(atomic_path(path))
                     try:
@@ -330,6 +336,10 @@ class Outputs:
         for path, _ in self.items:
             if path is not None:
                 print(f"{PROG}: wrote {shown(path, quote=False)}", file=sys.stderr)
+
+
+class StdoutIncomplete(KeyboardInterrupt):
+    """Ctrl-C while a stream was being written to standard output: part of it is written there."""
 
 
 class _Stream:

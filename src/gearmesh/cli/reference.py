@@ -34,7 +34,7 @@ TOML reader and the flags convert with them, and `gearmesh example-config` is ge
 | Legal design worth flagging (undercut, thin tip) | `GearmeshWarning` | `gearmesh: warning: ...` |
 | File system error | `OSError` | exit 2, `gearmesh: error: cannot write 'PATH': REASON` naming the target (never a temporary file); no output file of the command is left |
 | Out of memory | `MemoryError` | exit 2, `gearmesh: error: out of memory; ask for fewer positions or designs` |
-| Ctrl-C (SIGINT) | `KeyboardInterrupt` | exit **130**, `gearmesh: interrupted; no partial output was left`; existing outputs keep their content |
+| Ctrl-C (SIGINT) | `KeyboardInterrupt` | exit **130**, `gearmesh: interrupted; no partial output was left`; existing outputs keep their content (a sweep streamed to standard output: `standard output is incomplete, no output file was left`) |
 | Any other exception (a bug) | the exception | exit **70**, one line `gearmesh: internal error: TYPE: MESSAGE (please report it with the command line)` |
 
 Types in TOML files: an *int* key also accepts a float without fractional part (`teeth = 30.0`);

@@ -92,8 +92,12 @@ class _InterruptWatch:
             signal.signal(signal.SIGINT, self._old)
 
 
-def _interrupted() -> int:
-    print(f"{PROG}: interrupted; no partial output was left", file=sys.stderr)
+def _interrupted(exc: BaseException | None = None) -> int:
+    # cli.common.StdoutIncomplete, by name: an interrupt may come before that module is imported
+    if type(exc).__name__ == "StdoutIncomplete":  # files are all or nothing; a stream to stdout is not
+        print(f"{PROG}: interrupted; standard output is incomplete, no output file was left", file=sys.stderr)
+    else:
+        print(f"{PROG}: interrupted; no partial output was left", file=sys.stderr)
     return 130
 
 
@@ -117,9 +121,9 @@ def run(argv: Sequence[str]) -> int:
                 parser.print_help()
                 return 2
             code = int(args._run(args))
-        except KeyboardInterrupt:
+        except KeyboardInterrupt as exc:
             failed = True
-            return _interrupted()
+            return _interrupted(exc)
         except Exception as exc:
             failed = True
             if watch.seen:  # an interrupt that surfaced as another exception

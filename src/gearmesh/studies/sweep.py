@@ -335,7 +335,32 @@ def sweep_chunks(
     models: dict[tuple[float, ...] | None, ReliefEvaluator] = {}
     if not plan.crack_swept:
         models[None] = _evaluator(plan, None)
+    else:  # every distinct crack's model now (they are all kept anyway): a crack that leaves no
+        for key in _crack_keys(plan):  # load-bearing section fails before the first chunk is out
+            models[key] = _evaluator(plan, key)
     return _chunks(plan, models, chunk, curves, progress)
+
+
+def _crack_keys(plan: SweepPlan) -> list[tuple[float, ...]]:
+    """The distinct swept cracks (q0, width fraction, q2, angle; edge units), as :func:`_evaluate`
+    groups the designs by them: every combination of a grid's values, the distinct rows of a list."""
+    values = plan.source.values
+    if plan.source.mode == "grid":
+        axes = [
+            np.asarray(values[c], dtype=float) if c in values else np.array([_CRACK_DEFAULTS[c]])
+            for c in _CRACK_PARAMS
+        ]
+        rows = np.stack([a.ravel() for a in np.meshgrid(*axes, indexing="ij")], axis=1)
+    else:
+        n = plan.n_designs
+        rows = np.stack(
+            [
+                np.asarray(values[c], dtype=float) if c in values else np.full(n, _CRACK_DEFAULTS[c])
+                for c in _CRACK_PARAMS
+            ],
+            axis=1,
+        )
+    return [tuple(float(v) for v in key) for key in np.unique(rows, axis=0)]
 
 
 def _chunks(
