@@ -313,6 +313,7 @@ def test_outputs_stream_then_figure_made_later(tmp_path, capsys):
     assert plt.get_fignums() == []
 
 
+@pytest.mark.slow
 def test_sigint_while_streaming_leaves_no_output(tmp_path):
     """A real Ctrl-C while the CSV is being streamed: exit 130, one line, no target, no temporary file."""
     out = tmp_path / "big.csv"
@@ -477,6 +478,7 @@ def test_mesh_model_bounds_measured_peaks(argv):
     assert p["peak_rss_bytes"] < p["estimate_bytes"] < 1.6 * p["peak_rss_bytes"], p
 
 
+@pytest.mark.slow
 def test_interrupted_stream_to_stdout_says_it_is_incomplete(tmp_path):
     """A sweep streamed to standard output writes chunk by chunk, so Ctrl-C leaves part of it there:
     the message says so instead of claiming that no partial output was left."""

@@ -79,6 +79,7 @@ def test_chunks_and_a_pickled_copy_give_the_same_bits():
         np.testing.assert_array_equal(whole[key], static[key], err_msg=key)
 
 
+@pytest.mark.slow
 def test_cli_writes_the_dynamic_factor_column(tmp_path, capsys):
     pytest.importorskip("distributed", reason="needs the dask extra (pip install gearmesh[dask])")
     pytest.importorskip("pyarrow", reason="needs the dask extra (pip install gearmesh[dask])")
@@ -129,6 +130,7 @@ def test_cli_writes_the_dynamic_factor_column(tmp_path, capsys):
     assert code == 2 and "speed_rpm" in err
 
 
+@pytest.mark.slow
 def test_without_speed_there_are_no_dynamic_columns(tmp_path, capsys):
     pytest.importorskip("distributed", reason="needs the dask extra (pip install gearmesh[dask])")
     code, out, err = run_cli(
@@ -218,6 +220,7 @@ def test_a_sample_that_does_not_settle_is_flagged_as_respond_warns():
     assert np.all(settled["dynamic_unsteady"] == 0.0)
 
 
+@pytest.mark.slow
 def test_cli_says_how_many_samples_did_not_settle(tmp_path, capsys):
     pytest.importorskip("distributed", reason="needs the dask extra (pip install gearmesh[dask])")
     pytest.importorskip("pyarrow", reason="needs the dask extra (pip install gearmesh[dask])")

@@ -214,6 +214,7 @@ def test_fold_refuses_positions_that_do_not_repeat():
 # --- determinism and the effect of the helix ---------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_results_do_not_depend_on_the_range(study):
     """Bitwise the same per sample whatever the chunk boundaries (blocks are aligned on the index)."""
     assert study.block == 64
