@@ -241,6 +241,40 @@ def _speed(speed: float) -> float:
     return float(schema.DYNAMICS["speed_rpm"].check(speed, "speed"))
 
 
+def _torque(torque: float | None, spec: DynamicsSpec) -> float:
+    """``torque`` [N m], else the spec's; one of them is required."""
+    torque = torque if torque is not None else spec.torque
+    if torque is None:
+        raise InputError("no torque: give torque_Nm")
+    return torque
+
+
+def _prepared(
+    pair: GearPair,
+    torque: float,
+    spec: DynamicsSpec,
+    options: StiffnessOptions,
+    deviations: PairDeviations | None,
+    cracks: Sequence[ToothCrack],
+    span: str,
+    n_face_slices: int,
+    label: str,
+) -> tuple[MeshLaw, MeshLaw | None, Structure]:
+    """The mesh law (and the healthy one when cracked) and the structure a run of ``spec`` needs."""
+    law, healthy = dynamic_laws(
+        pair,
+        torque,
+        spec,
+        options,
+        deviations=deviations,
+        cracks=cracks,
+        span=span,
+        n_face_slices=n_face_slices,
+        label=label,
+    )
+    return law, healthy, structure_for(pair, spec, law.force)
+
+
 def respond(
     pair: GearPair,
     spec: DynamicsSpec,
@@ -263,21 +297,10 @@ def respond(
     if speed is None:
         raise InputError("no speed: give speed_rpm in [dynamics] or --speed-rpm")
     speed = _speed(speed)
-    torque = torque if torque is not None else spec.torque
-    if torque is None:
-        raise InputError("no torque: give torque_Nm")
-    law, healthy_law = dynamic_laws(
-        pair,
-        torque,
-        spec,
-        options,
-        deviations=deviations,
-        cracks=cracks,
-        span=span,
-        n_face_slices=n_face_slices,
-        label=label,
+    torque = _torque(torque, spec)
+    law, healthy_law, st = _prepared(
+        pair, torque, spec, options, deviations, cracks, span, n_face_slices, label
     )
-    st = structure_for(pair, spec, law.force)
     it = integration_for(pair, spec)
     res = respond_law(law, st, speed, spec, it)
     member = cracks[0].member if cracks else "pinion"
@@ -398,22 +421,9 @@ def speed_sweep(
     iso: bool = True,
 ) -> SpeedSweep:
     """Kv and the other summaries over pinion ``speeds`` [rad/s], with ISO 6336-1 method B beside them."""
-    torque = torque if torque is not None else spec.torque
-    if torque is None:
-        raise InputError("no torque: give torque_Nm")
+    torque = _torque(torque, spec)
     sp = _speeds(speeds)
-    law, _ = dynamic_laws(
-        pair,
-        torque,
-        spec,
-        options,
-        deviations=deviations,
-        cracks=cracks,
-        span=span,
-        n_face_slices=n_face_slices,
-        label=label,
-    )
-    st = structure_for(pair, spec, law.force)
+    law, _, st = _prepared(pair, torque, spec, options, deviations, cracks, span, n_face_slices, label)
     out = sweep_law(law, st, sp, spec, direction)
     if iso:
         out = dataclasses.replace(out, iso=iso_for(pair, sp, torque, spec, st, deviations))
@@ -436,21 +446,8 @@ def run_up(
 ) -> RunUp:
     """A run-up from ``speed_start`` to ``speed_end`` [rad/s] over ``spec.ramp_time`` seconds."""
     speed_start, speed_end = _speed(speed_start), _speed(speed_end)
-    torque = torque if torque is not None else spec.torque
-    if torque is None:
-        raise InputError("no torque: give torque_Nm")
-    law, _ = dynamic_laws(
-        pair,
-        torque,
-        spec,
-        options,
-        deviations=deviations,
-        cracks=cracks,
-        span=span,
-        n_face_slices=n_face_slices,
-        label=label,
-    )
-    st = structure_for(pair, spec, law.force)
+    torque = _torque(torque, spec)
+    law, _, st = _prepared(pair, torque, spec, options, deviations, cracks, span, n_face_slices, label)
     it = integration_for(pair, spec)
     raw = integrate_profile(law, st, speed_start, speed_end, spec.ramp_time, it)
     dte = raw.q @ st.b

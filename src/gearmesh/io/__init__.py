@@ -19,8 +19,9 @@ Names are imported on first use (the command line's start-up stays short).
 
 from __future__ import annotations
 
-import importlib
 from typing import Any
+
+from .._lazy import LazyExports
 
 _EXPORTS = {
     "AnalysisSettings": "case",
@@ -38,6 +39,7 @@ _EXPORTS = {
 }
 
 __all__ = sorted([*_EXPORTS, "EXAMPLE_CONFIG"])
+_LAZY = LazyExports(__name__, _EXPORTS, globals(), cache=False)
 
 
 def __getattr__(name: str) -> Any:
@@ -45,7 +47,4 @@ def __getattr__(name: str) -> Any:
         from .docs import example_config
 
         return example_config()
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'gearmesh.io' has no attribute {name!r}")
-    return getattr(importlib.import_module(f".{module}", __name__), name)
+    return _LAZY.get(name)

@@ -25,8 +25,9 @@ disk cache need neither. The names below are imported on first use.
 
 from __future__ import annotations
 
-import importlib
 from typing import TYPE_CHECKING, Any
+
+from ..._lazy import LazyExports
 
 _EXPORTS = {
     "DEFAULT_SETTINGS": "settings",
@@ -61,13 +62,11 @@ __all__ = [
 ]
 
 
+_LAZY = LazyExports(__name__, _EXPORTS, globals())
+
+
 def __getattr__(name: str) -> Any:
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'gearmesh.stiffness.fe' has no attribute {name!r}")
-    value = getattr(importlib.import_module(f".{module}", __name__), name)
-    globals()[name] = value
-    return value
+    return _LAZY.get(name)
 
 
 def __dir__() -> list[str]:
