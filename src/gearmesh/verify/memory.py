@@ -95,20 +95,15 @@ def peak_rss(
 
 def sweep_argv(side: int, fmt: str, *extra: str, preset: str = PRESET, output: str = "out") -> list[str]:
     """``gearmesh sweep`` of ``side`` x ``side`` designs over (cn, ln), writing ``output.FMT``."""
-    return [
-        "sweep",
-        preset,
-        "--set",
-        f"cn=0:1.8:{side}",
-        "--set",
-        f"ln=0:1.4:{side}",
-        "--format",
-        fmt,
-        "--output",
-        f"{output}.{fmt}",
-        "--quiet",
-        *extra,
-    ]
+    return _sweep([f"cn=0:1.8:{side}", f"ln=0:1.4:{side}"], fmt, *extra, preset=preset, output=output)
+
+
+def _sweep(
+    sets: Sequence[str], fmt: str, *extra: str, preset: str = PRESET, output: str = "out"
+) -> list[str]:
+    """``gearmesh sweep`` of the ``--set`` values ``sets``, writing ``output.FMT``."""
+    given = [a for value in sets for a in ("--set", value)]
+    return ["sweep", preset, *given, "--format", fmt, "--output", f"{output}.{fmt}", "--quiet", *extra]
 
 
 def features_of(argv: Sequence[str]) -> tuple[dict[str, float], dict[str, float]]:
@@ -175,41 +170,11 @@ def measure(
 
 
 def _list_sweep(n: int) -> list[str]:
-    return [
-        "sweep",
-        PRESET,
-        "--mode",
-        "list",
-        "--set",
-        f"cn=0:1.8:{n}",
-        "--set",
-        f"ln=0:1.4:{n}",
-        "--positions",
-        "20",
-        "--format",
-        "csv",
-        "--output",
-        "out.csv",
-        "--quiet",
-    ]
+    return _sweep([f"cn=0:1.8:{n}", f"ln=0:1.4:{n}"], "csv", "--mode", "list", "--positions", "20")
 
 
 def _crack_sweep(cracks: int, cn: int) -> list[str]:
-    return [
-        "sweep",
-        PRESET,
-        "--set",
-        f"crack_q0_mm=0:2:{cracks}",
-        "--set",
-        f"cn=0:1.8:{cn}",
-        "--positions",
-        "20",
-        "--format",
-        "csv",
-        "--output",
-        "out.csv",
-        "--quiet",
-    ]
+    return _sweep([f"crack_q0_mm=0:2:{cracks}", f"cn=0:1.8:{cn}"], "csv", "--positions", "20")
 
 
 def _map(kind: str, fmt: str, *extra: str, preset: str = PRESET) -> list[str]:
